@@ -1,0 +1,1 @@
+//! C2 link models (work in progress).

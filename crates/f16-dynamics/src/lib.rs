@@ -1,0 +1,1 @@
+//! The nonlinear F-16 model (work in progress).

@@ -1,0 +1,2 @@
+//! The `rpas` command-line program.
+fn main() {}

@@ -1,0 +1,1 @@
+//! Closed-form RCP metrics (work in progress).
