@@ -74,10 +74,12 @@ proptest! {
     }
 
     #[test]
-    fn max_latency_round_trips(link in any_link(), tau in 0.0_f64..2.0, eps in 0.0_f64..2.0) {
-        prop_assume!(link.lambda_off() > 1e-6);
+    fn max_latency_round_trips(
+        nu in 1e-3_f64..5.0, p_a in 0.01_f64..0.999_999, tau in 0.0_f64..2.0, eps in 0.0_f64..2.0,
+    ) {
+        // lambda_off (tau + eps) <= 20, so P_comm >= 0.01 e^-20 ~ 2e-11.
+        let link = LinkRates::from_availability(p_a, nu).unwrap();
         let req = link.communicability(secs(tau), secs(eps));
-        prop_assume!(req.get() > 1e-12);
         match link.max_latency_for(req, secs(tau)) {
             Some(LatencyLimit::AtMost(e)) => {
                 assert_relative_eq!(e.get(), eps, max_relative = 1e-8, epsilon = 1e-9);
