@@ -1,2 +1,46 @@
-//! The `rpas` command-line program.
-fn main() {}
+//! `rpas`: the command-line program of the rpas-c2 toolkit.
+//!
+//! Subcommands:
+//! - `rpas rcp`: the closed-form Required Communication Performance metrics
+//!   of a two-state Markov C2 link and a compliance table against an RCP
+//!   specification.
+//!
+//! Bad flags (unknown, malformed or out of range) print a message naming the
+//! flag and the allowed range and exit with code 2.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod rcp_cmd;
+
+/// How the C2 link's latency and loss change the chance that a remotely
+/// piloted aircraft completes its mission.
+#[derive(Debug, Parser)]
+#[command(name = "rpas", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Closed-form RCP metrics of a two-state Markov link: availability,
+    /// continuity, communicability, transaction time and RCP compliance.
+    Rcp(rcp_cmd::RcpArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Rcp(args) => rcp_cmd::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            // Every error reachable today comes from user input.
+            ExitCode::from(2)
+        }
+    }
+}

@@ -68,7 +68,7 @@ mod units;
 
 pub use error::{RcpError, Result};
 pub use link::{LatencyLimit, LinkFamily, LinkRates, communicability_normalized};
-pub use spec::{ComplianceReport, Criterion, LinkPerformance, RcpSpec, Status};
+pub use spec::{Bound, ComplianceReport, Criterion, LinkPerformance, RcpSpec, Status};
 pub use transaction::{
     BITS_PER_DOUBLE, Bitrate, BitratePreset, message_bits_for_doubles, transaction_time,
 };

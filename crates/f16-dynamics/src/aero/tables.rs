@@ -10,6 +10,7 @@
 /// `CX(alpha, el)`: axial force coefficient. Rows: elevator -24, -12, 0, 12, 24 deg;
 /// columns: alpha -10, -5, ..., 45 deg. Stevens & Lewis, *Aircraft Control and
 /// Simulation*, Appendix A (subroutine CX).
+#[rustfmt::skip]
 pub(crate) const CX: [[f64; 12]; 5] = [
     [-0.099, -0.081, -0.081, -0.063, -0.025, 0.044, 0.097, 0.113, 0.145, 0.167, 0.174, 0.166],
     [-0.048, -0.038, -0.04, -0.021, 0.016, 0.083, 0.127, 0.137, 0.162, 0.177, 0.179, 0.167],
@@ -20,10 +21,12 @@ pub(crate) const CX: [[f64; 12]; 5] = [
 
 /// `CZ(alpha)` at zero sideslip and elevator: normal force coefficient.
 /// Columns: alpha -10, -5, ..., 45 deg. Stevens & Lewis, Appendix A (function CZ).
+#[rustfmt::skip]
 pub(crate) const CZ: [f64; 12] = [0.77, 0.241, -0.1, -0.415, -0.731, -1.053, -1.355, -1.646, -1.917, -2.12, -2.248, -2.229];
 
 /// `CM(alpha, el)`: pitching moment coefficient. Rows: elevator -24, -12, 0, 12,
 /// 24 deg; columns: alpha -10, ..., 45 deg. Stevens & Lewis, Appendix A (function CM).
+#[rustfmt::skip]
 pub(crate) const CM: [[f64; 12]; 5] = [
     [0.205, 0.168, 0.186, 0.196, 0.213, 0.251, 0.245, 0.238, 0.252, 0.231, 0.198, 0.192],
     [0.081, 0.077, 0.107, 0.11, 0.11, 0.141, 0.127, 0.119, 0.133, 0.108, 0.081, 0.093],
@@ -34,6 +37,7 @@ pub(crate) const CM: [[f64; 12]; 5] = [
 
 /// `CL(alpha, |beta|)`: rolling moment coefficient (odd in beta). Rows: |beta| 0, 5,
 /// ..., 30 deg; columns: alpha -10, ..., 45 deg. Stevens & Lewis, Appendix A (function CL).
+#[rustfmt::skip]
 pub(crate) const CL: [[f64; 12]; 7] = [
     [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
     [-0.001, -0.004, -0.008, -0.012, -0.016, -0.022, -0.022, -0.021, -0.015, -0.008, -0.013, -0.015],
@@ -46,6 +50,7 @@ pub(crate) const CL: [[f64; 12]; 7] = [
 
 /// `CN(alpha, |beta|)`: yawing moment coefficient (odd in beta). Rows: |beta| 0, 5,
 /// ..., 30 deg; columns: alpha -10, ..., 45 deg. Stevens & Lewis, Appendix A (function CN).
+#[rustfmt::skip]
 pub(crate) const CN: [[f64; 12]; 7] = [
     [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
     [0.018, 0.019, 0.018, 0.019, 0.019, 0.018, 0.013, 0.007, 0.004, -0.014, -0.017, -0.033],
@@ -58,6 +63,7 @@ pub(crate) const CN: [[f64; 12]; 7] = [
 
 /// `DLDA(alpha, beta)`: rolling moment due to aileron. Rows: beta -30, -20, ..., 30 deg;
 /// columns: alpha -10, ..., 45 deg. Stevens & Lewis, Appendix A (function DLDA).
+#[rustfmt::skip]
 pub(crate) const DLDA: [[f64; 12]; 7] = [
     [-0.041, -0.052, -0.053, -0.056, -0.05, -0.056, -0.082, -0.059, -0.042, -0.038, -0.027, -0.017],
     [-0.041, -0.053, -0.053, -0.053, -0.05, -0.051, -0.066, -0.043, -0.038, -0.027, -0.023, -0.016],
@@ -70,6 +76,7 @@ pub(crate) const DLDA: [[f64; 12]; 7] = [
 
 /// `DLDR(alpha, beta)`: rolling moment due to rudder. Rows: beta -30, -20, ..., 30 deg;
 /// columns: alpha -10, ..., 45 deg. Stevens & Lewis, Appendix A (function DLDR).
+#[rustfmt::skip]
 pub(crate) const DLDR: [[f64; 12]; 7] = [
     [0.005, 0.017, 0.014, 0.01, -0.005, 0.009, 0.019, 0.005, -0.0, -0.005, -0.011, 0.008],
     [0.007, 0.016, 0.014, 0.014, 0.013, 0.009, 0.012, 0.005, 0.0, 0.004, 0.009, 0.007],
@@ -82,6 +89,7 @@ pub(crate) const DLDR: [[f64; 12]; 7] = [
 
 /// `DNDA(alpha, beta)`: yawing moment due to aileron. Rows: beta -30, -20, ..., 30 deg;
 /// columns: alpha -10, ..., 45 deg. Stevens & Lewis, Appendix A (function DNDA).
+#[rustfmt::skip]
 pub(crate) const DNDA: [[f64; 12]; 7] = [
     [0.001, -0.027, -0.017, -0.013, -0.012, -0.016, 0.001, 0.017, 0.011, 0.017, 0.008, 0.016],
     [0.002, -0.014, -0.016, -0.016, -0.014, -0.019, -0.021, 0.002, 0.012, 0.016, 0.015, 0.011],
@@ -94,6 +102,7 @@ pub(crate) const DNDA: [[f64; 12]; 7] = [
 
 /// `DNDR(alpha, beta)`: yawing moment due to rudder. Rows: beta -30, -20, ..., 30 deg;
 /// columns: alpha -10, ..., 45 deg. Stevens & Lewis, Appendix A (function DNDR).
+#[rustfmt::skip]
 pub(crate) const DNDR: [[f64; 12]; 7] = [
     [-0.018, -0.052, -0.052, -0.052, -0.054, -0.049, -0.059, -0.051, -0.03, -0.037, -0.026, -0.013],
     [-0.028, -0.051, -0.043, -0.046, -0.045, -0.049, -0.057, -0.052, -0.03, -0.033, -0.03, -0.008],
@@ -107,6 +116,7 @@ pub(crate) const DNDR: [[f64; 12]; 7] = [
 /// Damping derivatives versus alpha. Rows, in order: CXq, CYr, CYp, CZq, Clr, Clp,
 /// Cmq, Cnr, Cnp; columns: alpha -10, ..., 45 deg. Stevens & Lewis, Appendix A
 /// (subroutine DAMP).
+#[rustfmt::skip]
 pub(crate) const DAMP: [[f64; 12]; 9] = [
     [-0.267, -0.11, 0.308, 1.34, 2.08, 2.91, 2.76, 2.05, 1.5, 1.49, 1.83, 1.21],
     [0.882, 0.852, 0.876, 0.958, 0.962, 0.974, 0.819, 0.483, 0.59, 1.21, -0.493, -1.04],
@@ -121,6 +131,7 @@ pub(crate) const DAMP: [[f64; 12]; 9] = [
 
 /// Idle thrust, lbf. Rows: Mach 0, 0.2, ..., 1.0; columns: altitude 0, 10000, ...,
 /// 50000 ft. Stevens & Lewis, Appendix A (function THRUST, table A).
+#[rustfmt::skip]
 pub(crate) const THRUST_IDLE: [[f64; 6]; 6] = [
     [1060.0, 670.0, 880.0, 1140.0, 1500.0, 1860.0],
     [635.0, 425.0, 690.0, 1010.0, 1330.0, 1700.0],
@@ -132,6 +143,7 @@ pub(crate) const THRUST_IDLE: [[f64; 6]; 6] = [
 
 /// Military thrust, lbf. Same axes as [`THRUST_IDLE`]. Stevens & Lewis, Appendix A
 /// (function THRUST, table B).
+#[rustfmt::skip]
 pub(crate) const THRUST_MIL: [[f64; 6]; 6] = [
     [12680.0, 9150.0, 6200.0, 3950.0, 2450.0, 1400.0],
     [12680.0, 9150.0, 6313.0, 4040.0, 2470.0, 1400.0],
@@ -143,6 +155,7 @@ pub(crate) const THRUST_MIL: [[f64; 6]; 6] = [
 
 /// Maximum (afterburner) thrust, lbf. Same axes as [`THRUST_IDLE`]. Stevens & Lewis,
 /// Appendix A (function THRUST, table C).
+#[rustfmt::skip]
 pub(crate) const THRUST_MAX: [[f64; 6]; 6] = [
     [20000.0, 15000.0, 10800.0, 7000.0, 4000.0, 2500.0],
     [21420.0, 15700.0, 11225.0, 7323.0, 4435.0, 2600.0],

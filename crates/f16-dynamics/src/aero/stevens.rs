@@ -1,0 +1,230 @@
+//! Table look-up aerodynamics of Stevens & Lewis, Appendix A.
+//!
+//! Every look-up interpolates linearly between uniformly spaced breakpoints
+//! and extrapolates linearly from the outermost cell outside the table (the
+//! book's convention): alpha -10..45 deg in 5 deg steps, elevator -24..24 deg
+//! in 12 deg steps, |beta| 0..30 deg in 5 deg steps (rolling and yawing
+//! moment), beta -30..30 deg in 10 deg steps (control derivatives).
+
+use super::tables::{CL, CM, CN, CX, CZ, DAMP, DLDA, DLDR, DNDA, DNDR};
+
+/// A point on a uniformly spaced breakpoint axis: the two bracketing table
+/// indices and the distance from the first, in breakpoint units.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Cell {
+    /// Index of the breakpoint at or below the point (towards zero).
+    near: usize,
+    /// Index of the neighbouring breakpoint on the far side of the point.
+    far: usize,
+    /// `|s - near|` in breakpoint units (above 1 when extrapolating).
+    frac: f64,
+}
+
+/// Sign of `x` as -1, 0 or 1 (0 for a NaN, so that indices stay in range).
+#[inline(always)]
+fn sign(x: f64) -> i32 {
+    if x > 0.0 {
+        1
+    } else if x < 0.0 {
+        -1
+    } else {
+        0
+    }
+}
+
+impl Cell {
+    /// Locates `s` (a coordinate in breakpoint units, such as `alpha_deg / 5`)
+    /// on an axis whose lower cell index, truncated towards zero, is clamped to
+    /// `k_min..=k_max`; `offset` is the array index of coordinate 0.
+    ///
+    /// The caller guarantees `k_min - 1 + offset >= 0` and
+    /// `k_max + 1 + offset < len`, so both indices are always in range, even
+    /// for a NaN or infinite `s`.
+    #[inline(always)]
+    fn locate(s: f64, k_min: i32, k_max: i32, offset: i32) -> Self {
+        // `as` saturates (NaN -> 0), and the clamp keeps the index in range.
+        #[allow(clippy::cast_possible_truncation)]
+        let k = (s.trunc() as i32).clamp(k_min, k_max);
+        let d = s - f64::from(k);
+        let l = k + sign(d);
+        // Both sums are non-negative by the caller's guarantee.
+        #[allow(clippy::cast_sign_loss)]
+        Self {
+            near: (k + offset) as usize,
+            far: (l + offset) as usize,
+            frac: d.abs(),
+        }
+    }
+
+    /// Alpha axis: -10..45 deg in 5 deg steps (12 breakpoints).
+    #[inline(always)]
+    pub(crate) fn alpha(alpha_deg: f64) -> Self {
+        Self::locate(0.2 * alpha_deg, -1, 8, 2)
+    }
+
+    /// Elevator axis: -24..24 deg in 12 deg steps (5 breakpoints).
+    #[inline(always)]
+    fn elevator(elevator_deg: f64) -> Self {
+        Self::locate(elevator_deg / 12.0, -1, 1, 2)
+    }
+
+    /// |beta| axis of the rolling and yawing moment: 0..30 deg in 5 deg steps.
+    #[inline(always)]
+    fn abs_beta(beta_deg: f64) -> Self {
+        Self::locate(0.2 * beta_deg.abs(), 1, 5, 0)
+    }
+
+    /// Beta axis of the control derivatives: -30..30 deg in 10 deg steps.
+    #[inline(always)]
+    fn beta(beta_deg: f64) -> Self {
+        Self::locate(0.1 * beta_deg, -2, 2, 3)
+    }
+}
+
+/// Linear interpolation in a one-dimensional table.
+#[inline(always)]
+fn interp1(table: &[f64; 12], a: Cell) -> f64 {
+    let t = table[a.near];
+    t + a.frac * (table[a.far] - t)
+}
+
+/// Bilinear interpolation in a table whose rows follow the second axis `b`
+/// and whose columns follow alpha (`a`).
+#[inline(always)]
+fn interp2<const R: usize>(table: &[[f64; 12]; R], a: Cell, b: Cell) -> f64 {
+    let near_row = &table[b.near];
+    let far_row = &table[b.far];
+    let v = near_row[a.near] + a.frac * (near_row[a.far] - near_row[a.near]);
+    let w = far_row[a.near] + a.frac * (far_row[a.far] - far_row[a.near]);
+    v + (w - v) * b.frac
+}
+
+/// Body-axis force and moment coefficients before the rate (damping) terms.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Coefficients {
+    /// Axial force coefficient `C_X` (positive forward).
+    pub cx: f64,
+    /// Side force coefficient `C_Y` (positive right).
+    pub cy: f64,
+    /// Normal force coefficient `C_Z` (positive down).
+    pub cz: f64,
+    /// Rolling moment coefficient `C_l`.
+    pub cl: f64,
+    /// Pitching moment coefficient `C_m`.
+    pub cm: f64,
+    /// Yawing moment coefficient `C_n`.
+    pub cn: f64,
+}
+
+/// Static and control coefficients of the Stevens & Lewis tables.
+///
+/// Angles in degrees, as in the book: `alpha_deg`, `beta_deg` and the three
+/// surface deflections. The aileron and rudder enter as `aileron_deg / 20`
+/// and `rudder_deg / 30`.
+#[inline(always)]
+pub fn coefficients(
+    alpha_deg: f64,
+    beta_deg: f64,
+    elevator_deg: f64,
+    aileron_deg: f64,
+    rudder_deg: f64,
+) -> Coefficients {
+    let a = Cell::alpha(alpha_deg);
+    let el = Cell::elevator(elevator_deg);
+    let abs_b = Cell::abs_beta(beta_deg);
+    let b = Cell::beta(beta_deg);
+    let sign_beta = f64::from(sign(beta_deg));
+    let dail = aileron_deg / 20.0;
+    let drdr = rudder_deg / 30.0;
+
+    let cx = interp2(&CX, a, el);
+    // Stevens & Lewis, function CY.
+    let cy = -0.02 * beta_deg + 0.021 * dail + 0.086 * drdr;
+    // Stevens & Lewis, function CZ (57.3 deg/rad as in the book).
+    let beta_ratio = beta_deg / 57.3;
+    let cz = interp1(&CZ, a) * (1.0 - beta_ratio * beta_ratio) - 0.19 * (elevator_deg / 25.0);
+    let cl = interp2(&CL, a, abs_b) * sign_beta
+        + interp2(&DLDA, a, b) * dail
+        + interp2(&DLDR, a, b) * drdr;
+    let cm = interp2(&CM, a, el);
+    let cn = interp2(&CN, a, abs_b) * sign_beta
+        + interp2(&DNDA, a, b) * dail
+        + interp2(&DNDR, a, b) * drdr;
+    Coefficients {
+        cx,
+        cy,
+        cz,
+        cl,
+        cm,
+        cn,
+    }
+}
+
+/// Damping derivatives at `alpha_deg` from the Stevens & Lewis damping table,
+/// in the order `[CXq, CYr, CYp, CZq, Clr, Clp, Cmq, Cnr, Cnp]` (per radian of
+/// the non-dimensional rates `q cbar / 2V`, `p b / 2V`, `r b / 2V`).
+#[inline(always)]
+pub fn damping(alpha_deg: f64) -> [f64; 9] {
+    let a = Cell::alpha(alpha_deg);
+    let mut d = [0.0; 9];
+    for (value, row) in d.iter_mut().zip(DAMP.iter()) {
+        *value = interp1(row, a);
+    }
+    d
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn tables_are_reproduced_at_breakpoints() {
+        for (j, alpha_deg) in (-10..=45).step_by(5).enumerate() {
+            let alpha = f64::from(alpha_deg);
+            for (i, el) in [-24.0, -12.0, 0.0, 12.0, 24.0].into_iter().enumerate() {
+                let c = coefficients(alpha, 0.0, el, 0.0, 0.0);
+                assert_relative_eq!(c.cx, CX[i][j], epsilon = 1e-15);
+                assert_relative_eq!(c.cm, CM[i][j], epsilon = 1e-15);
+            }
+            let c = coefficients(alpha, 10.0, 0.0, 0.0, 0.0);
+            assert_relative_eq!(c.cl, CL[2][j], epsilon = 1e-15);
+            assert_relative_eq!(c.cn, CN[2][j], epsilon = 1e-15);
+            let c = coefficients(alpha, -10.0, 0.0, 20.0, 0.0);
+            assert_relative_eq!(c.cl, -CL[2][j] + DLDA[2][j], epsilon = 1e-15);
+        }
+    }
+
+    #[test]
+    fn midpoints_interpolate_linearly() {
+        let c0 = coefficients(0.0, 0.0, 0.0, 0.0, 0.0);
+        let c5 = coefficients(5.0, 0.0, 0.0, 0.0, 0.0);
+        let mid = coefficients(2.5, 0.0, 0.0, 0.0, 0.0);
+        assert_relative_eq!(mid.cx, 0.5 * (c0.cx + c5.cx), epsilon = 1e-15);
+        assert_relative_eq!(mid.cz, 0.5 * (c0.cz + c5.cz), epsilon = 1e-15);
+        let d = damping(-7.5);
+        for (k, row) in DAMP.iter().enumerate() {
+            assert_relative_eq!(d[k], 0.5 * (row[0] + row[1]), epsilon = 1e-15);
+        }
+    }
+
+    #[test]
+    fn lateral_coefficients_are_odd_in_beta_and_zero_at_zero() {
+        let c = coefficients(7.0, 0.0, 3.0, 0.0, 0.0);
+        assert_relative_eq!(c.cy, 0.0);
+        assert_relative_eq!(c.cl, 0.0);
+        assert_relative_eq!(c.cn, 0.0);
+        let plus = coefficients(12.0, 7.0, 0.0, 0.0, 0.0);
+        let minus = coefficients(12.0, -7.0, 0.0, 0.0, 0.0);
+        assert_relative_eq!(plus.cl, -minus.cl, epsilon = 1e-15);
+        assert_relative_eq!(plus.cn, -minus.cn, epsilon = 1e-15);
+    }
+
+    #[test]
+    fn non_finite_inputs_do_not_panic() {
+        for x in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e300, -1e300] {
+            let _ = coefficients(x, x, x, x, x);
+            let _ = damping(x);
+        }
+    }
+}

@@ -1,0 +1,63 @@
+//! Standard atmosphere and air data (Stevens & Lewis, section 2.x and
+//! Appendix A, subroutine ADC).
+//!
+//! Density follows the troposphere law `rho = rho0 (1 - 0.703e-5 h)^4.14`
+//! (used above 35,000 ft as well, as in the book); temperature falls
+//! linearly, `T = 519 (1 - 0.703e-5 h)` deg R, and is constant at 390 deg R
+//! from 35,000 ft up. Speed of sound `a = sqrt(1.4 * 1716.3 * T)`.
+
+/// Sea-level air density, slug/ft³.
+pub const RHO0_SLUGFT3: f64 = 2.377e-3;
+/// Altitude of the tropopause in the model, ft.
+pub const TROPOPAUSE_FT: f64 = 35_000.0;
+
+/// Mach number and dynamic pressure at a flight condition.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AirData {
+    /// Mach number.
+    pub mach: f64,
+    /// Dynamic pressure `qbar = rho vt² / 2`, lbf/ft².
+    pub qbar_psf: f64,
+}
+
+/// Air data at true airspeed `vt_ftps` and altitude `alt_ft`.
+///
+/// No checks: a negative altitude extrapolates the atmosphere below sea
+/// level; see [`crate::Envelope`] for the region where the data is valid.
+#[inline(always)]
+pub fn air_data(vt_ftps: f64, alt_ft: f64) -> AirData {
+    let tfac = 1.0 - 0.703e-5 * alt_ft;
+    let temperature_r = if alt_ft >= TROPOPAUSE_FT {
+        390.0
+    } else {
+        519.0 * tfac
+    };
+    let rho = RHO0_SLUGFT3 * tfac.powf(4.14);
+    let sound_ftps = (1.4 * 1716.3 * temperature_r).sqrt();
+    AirData {
+        mach: vt_ftps / sound_ftps,
+        qbar_psf: 0.5 * rho * vt_ftps * vt_ftps,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn sea_level_values() {
+        let ad = air_data(1116.0, 0.0);
+        // a0 = sqrt(1.4 * 1716.3 * 519) = 1116.4 ft/s
+        assert_relative_eq!(ad.mach, 1116.0 / (1.4_f64 * 1716.3 * 519.0).sqrt());
+        assert_relative_eq!(ad.qbar_psf, 0.5 * RHO0_SLUGFT3 * 1116.0 * 1116.0);
+    }
+
+    #[test]
+    fn temperature_is_constant_above_the_tropopause() {
+        let low = air_data(800.0, 36_000.0);
+        let high = air_data(800.0, 45_000.0);
+        assert_relative_eq!(low.mach, high.mach);
+        assert!(high.qbar_psf < low.qbar_psf);
+    }
+}
