@@ -38,7 +38,7 @@ pub(crate) struct RcpArgs {
     )]
     cycle_rate: f64,
 
-    /// Mean outage duration E[T_off] = 1 / lambda_on in seconds, instead of
+    /// Mean outage duration (1 / lambda_on) in seconds, instead of
     /// the cycle rate.
     #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
     mean_outage: Option<f64>,
