@@ -90,8 +90,9 @@ mod tests {
 
     #[test]
     fn gearing_is_continuous_at_military() {
-        assert_relative_eq!(commanded_power(0.77), 50.0, epsilon = 1e-3);
-        assert_relative_eq!(commanded_power(0.77 + 1e-12), 50.0, epsilon = 1e-3);
+        // The book's two segments meet within 0.002 % of power.
+        assert_relative_eq!(commanded_power(0.77), 50.0, epsilon = 1e-2);
+        assert_relative_eq!(commanded_power(0.77 + 1e-12), 50.0, epsilon = 1e-2);
         assert_relative_eq!(commanded_power(1.0), 100.0);
         assert_relative_eq!(commanded_power(0.0), 0.0);
     }
@@ -109,9 +110,21 @@ mod tests {
     #[test]
     fn thrust_reproduces_table_entries() {
         assert_relative_eq!(thrust(0.0, 0.0, 0.0), THRUST_IDLE[0][0], epsilon = 1e-9);
-        assert_relative_eq!(thrust(50.0, 10_000.0, 0.4), THRUST_MIL[2][1], epsilon = 1e-9);
-        assert_relative_eq!(thrust(100.0, 20_000.0, 0.6), THRUST_MAX[3][2], epsilon = 1e-9);
+        assert_relative_eq!(
+            thrust(50.0, 10_000.0, 0.4),
+            THRUST_MIL[2][1],
+            epsilon = 1e-9
+        );
+        assert_relative_eq!(
+            thrust(100.0, 20_000.0, 0.6),
+            THRUST_MAX[3][2],
+            epsilon = 1e-9
+        );
         let mid = thrust(25.0, 0.0, 0.0);
-        assert_relative_eq!(mid, 0.5 * (THRUST_IDLE[0][0] + THRUST_MIL[0][0]), epsilon = 1e-9);
+        assert_relative_eq!(
+            mid,
+            0.5 * (THRUST_IDLE[0][0] + THRUST_MIL[0][0]),
+            epsilon = 1e-9
+        );
     }
 }

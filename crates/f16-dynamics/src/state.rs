@@ -210,10 +210,15 @@ mod tests {
 
     #[test]
     fn arrays_round_trip() {
-        let x: StateVector = std::array::from_fn(|i| f64::from(u8::try_from(i).unwrap_or(0)));
-        assert_eq!(State::from_array(&x).to_array(), x);
+        // Round trips move values without arithmetic: compare bit patterns.
+        let bits = |v: &[f64]| v.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+        let x: StateVector = std::array::from_fn(|i| 0.5 + f64::from(u8::try_from(i).unwrap_or(0)));
+        assert_eq!(bits(&State::from_array(&x).to_array()), bits(&x));
+        assert_eq!(
+            State::from_array(&x).alt_ft.to_bits(),
+            x[idx::ALT].to_bits()
+        );
         let u = [0.5, -1.0, 2.0, 3.0];
-        assert_eq!(Control::from_array(&u).to_array(), u);
-        assert_eq!(State::from_array(&x).alt_ft.to_bits(), x[idx::ALT].to_bits());
+        assert_eq!(bits(&Control::from_array(&u).to_array()), bits(&u));
     }
 }

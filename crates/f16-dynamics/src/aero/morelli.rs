@@ -38,7 +38,13 @@ const F: [f64; 6] = [
     -4.354000e-1,
 ];
 // Morelli (1998), CZq(alpha): g0..g4.
-const G: [f64; 5] = [-3.054956e1, -4.132305e1, 3.292788e2, -6.848038e2, 4.080244e2];
+const G: [f64; 5] = [
+    -3.054956e1,
+    -4.132305e1,
+    3.292788e2,
+    -6.848038e2,
+    4.080244e2,
+];
 // Morelli (1998), Cl0(alpha, beta): h0..h7.
 const H: [f64; 8] = [
     -1.05853e-1,
@@ -200,13 +206,8 @@ pub fn coefficients(input: &MorelliInputs) -> Coefficients {
         + H[7] * al2 * be2;
     let clp = I[0] + I[1] * al + I[2] * al2 + I[3] * al3;
     let clr = J[0] + J[1] * al + J[2] * al2 + J[3] * al3 + J[4] * al4;
-    let clda = K[0]
-        + K[1] * al
-        + K[2] * be
-        + K[3] * al2
-        + K[4] * al * be
-        + K[5] * al2 * be
-        + K[6] * al3;
+    let clda =
+        K[0] + K[1] * al + K[2] * be + K[3] * al2 + K[4] * al * be + K[5] * al2 * be + K[6] * al3;
     let cldr = L[0]
         + L[1] * al
         + L[2] * be

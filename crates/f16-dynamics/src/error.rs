@@ -1,0 +1,54 @@
+//! Error types of the crate.
+
+/// An invalid parameter of a settings struct or of a request.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ParameterError {
+    /// A numeric field is outside its allowed closed range (or not finite).
+    #[error("{field} = {value} is outside the allowed range [{min}, {max}]")]
+    OutOfRange {
+        /// Name of the field, with its unit.
+        field: &'static str,
+        /// The offending value.
+        value: f64,
+        /// Smallest allowed value.
+        min: f64,
+        /// Largest allowed value.
+        max: f64,
+    },
+    /// A lower bound is not below its upper bound.
+    #[error("{field}: lower bound {lower} is not below upper bound {upper}")]
+    EmptyRange {
+        /// Name of the bounded quantity, with its unit.
+        field: &'static str,
+        /// The lower bound given.
+        lower: f64,
+        /// The upper bound given.
+        upper: f64,
+    },
+    /// An aerodynamic model name other than `stevens` or `morelli`.
+    #[error("unknown aerodynamic model {name:?}: expected \"stevens\" or \"morelli\"")]
+    UnknownAeroModel {
+        /// The name given.
+        name: String,
+    },
+}
+
+/// Checks that `value` is finite and within `min..=max`.
+pub(crate) fn check_range(
+    field: &'static str,
+    value: f64,
+    min: f64,
+    max: f64,
+) -> Result<(), ParameterError> {
+    if (min..=max).contains(&value) {
+        Ok(())
+    } else {
+        Err(ParameterError::OutOfRange {
+            field,
+            value,
+            min,
+            max,
+        })
+    }
+}

@@ -1,0 +1,406 @@
+//! The 13-state nonlinear F-16 (Stevens & Lewis, Appendix A, subroutine F).
+
+use crate::aero::{self, AeroModel, CHORD_FT, SPAN_FT, WING_AREA_FT2, XCG_REF, morelli, stevens};
+use crate::atmosphere::air_data;
+use crate::engine::{commanded_power, power_rate, thrust};
+use crate::error::ParameterError;
+use crate::state::{ControlVector, NUM_STATES, StateVector, idx};
+
+/// Degrees per radian as the model's data statements write it (`RTOD`); the
+/// benchmark converts the states' angles with this value, not `180 / pi`.
+pub const RTOD: f64 = 57.29578;
+/// Gravitational acceleration of the model, ft/s².
+pub const G_FTPS2: f64 = 32.17;
+/// Distance of the accelerometer ahead of the centre of gravity, ft (the
+/// pilot station in the benchmark).
+pub const ACCEL_ARM_FT: f64 = 15.0;
+
+/// `1 / m`, 1/slug (weight 20,500 lbf; Stevens & Lewis, Table 3.5-1).
+const RECIP_MASS: f64 = 1.57e-3;
+/// Engine angular momentum, slug ft²/s.
+const HE: f64 = 160.0;
+// Inertia constants c1..c9 of Stevens & Lewis (eq. 1.5-x), computed from
+// Ixx = 9496, Iyy = 55814, Izz = 63100, Ixz = 982 slug ft².
+const C1: f64 = -0.770;
+const C2: f64 = 0.02755;
+const C3: f64 = 1.055e-4;
+const C4: f64 = 1.642e-6;
+const C5: f64 = 0.9604;
+const C6: f64 = 1.759e-2;
+const C7: f64 = 1.792e-5;
+const C8: f64 = -0.7336;
+const C9: f64 = 1.587e-5;
+
+/// Settings of the aircraft model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct F16Settings {
+    /// Aerodynamic data. By default, this is [`AeroModel::Stevens`].
+    pub aero: AeroModel,
+    /// Centre-of-gravity position, fraction of the mean aerodynamic chord,
+    /// in `0..=1`. By default, this is 0.35 (the data's reference position).
+    pub xcg: f64,
+    /// With [`AeroModel::Morelli`], also add the Stevens damping-table terms
+    /// (and the centre-of-gravity transfer a second time) on top of the
+    /// polynomials' own rate terms, as both AeroBench implementations do.
+    /// Ignored with the Stevens tables. By default, this is `true` (the
+    /// benchmark's behaviour); `false` uses Morelli's model alone.
+    pub morelli_table_damping: bool,
+}
+
+impl Default for F16Settings {
+    fn default() -> Self {
+        Self {
+            aero: AeroModel::Stevens,
+            xcg: XCG_REF,
+            morelli_table_damping: true,
+        }
+    }
+}
+
+impl F16Settings {
+    /// The default settings with aerodynamic model `aero`.
+    pub fn with_aero(aero: AeroModel) -> Self {
+        Self {
+            aero,
+            ..Self::default()
+        }
+    }
+
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// [`ParameterError::OutOfRange`] naming `xcg` when it is outside `0..=1`
+    /// or not finite.
+    pub fn validate(&self) -> Result<(), ParameterError> {
+        if !(0.0..=1.0).contains(&self.xcg) {
+            return Err(ParameterError::OutOfRange {
+                field: "xcg",
+                value: self.xcg,
+                min: 0.0,
+                max: 1.0,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The state derivative and the accelerometer outputs at one state and
+/// control.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Derivatives {
+    /// Time derivative of every state, in the state's units per second.
+    pub xdot: StateVector,
+    /// Normal load factor `Nz = -az / g - 1`, g: zero in 1 g flight, positive
+    /// pulling up.
+    pub nz_g: f64,
+    /// Lateral load factor `Ny = ay / g`, g, positive to the right.
+    pub ny_g: f64,
+    /// Body-axis normal acceleration at the accelerometer, ft/s² (positive
+    /// down): the aerodynamic specific force `qbar S C_Z / m` minus
+    /// `x_a * qdot`. Thrust and gravity are not included (benchmark
+    /// convention).
+    pub az_ftps2: f64,
+    /// Body-axis lateral acceleration at the accelerometer, ft/s² (positive
+    /// right): `qbar S C_Y / m + x_a * rdot`.
+    pub ay_ftps2: f64,
+}
+
+/// The nonlinear F-16 with validated settings.
+///
+/// [`F16::derivatives`] is the hot path: plain `f64` on fixed-size arrays,
+/// no allocation, no error value. It evaluates any finite input, including
+/// states outside the data's envelope (the tables extrapolate); use
+/// [`crate::Envelope::check`] to find out whether a state is meaningful.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct F16 {
+    settings: F16Settings,
+}
+
+impl F16 {
+    /// A model with the given settings.
+    ///
+    /// # Errors
+    /// The first invalid field, see [`F16Settings::validate`].
+    pub fn new(settings: F16Settings) -> Result<Self, ParameterError> {
+        settings.validate()?;
+        Ok(Self { settings })
+    }
+
+    /// The model with default settings and aerodynamic model `aero`.
+    pub fn with_aero(aero: AeroModel) -> Self {
+        Self {
+            settings: F16Settings::with_aero(aero),
+        }
+    }
+
+    /// The settings of this model.
+    pub fn settings(&self) -> &F16Settings {
+        &self.settings
+    }
+
+    /// The aerodynamic model in use.
+    pub fn aero(&self) -> AeroModel {
+        self.settings.aero
+    }
+
+    /// The state derivative alone (see [`F16::derivatives`]).
+    #[inline]
+    pub fn state_derivative(&self, x: &StateVector, u: &ControlVector) -> StateVector {
+        self.derivatives(x, u).xdot
+    }
+
+    /// State derivative, load factors and accelerations at state `x` and
+    /// control `u` (`[throttle, elevator_deg, aileron_deg, rudder_deg]`).
+    ///
+    /// The force equations are written in body axes (`u`, `v`, `w`) and turned
+    /// into wind-axis rates `vt_dot`, `alpha_dot`, `beta_dot`; the moment
+    /// equations use the inertia constants `c1..c9` and the engine's angular
+    /// momentum (Stevens & Lewis, eqs. 2.5-x); navigation rotates the body
+    /// velocity into north-east-up.
+    #[inline]
+    pub fn derivatives(&self, x: &StateVector, u: &ControlVector) -> Derivatives {
+        let xcg = self.settings.xcg;
+        let vt = x[idx::VT];
+        let alpha_deg = x[idx::ALPHA] * RTOD;
+        let beta_deg = x[idx::BETA] * RTOD;
+        let (phi, theta, psi) = (x[idx::PHI], x[idx::THETA], x[idx::PSI]);
+        let (p, q, r) = (x[idx::P], x[idx::Q], x[idx::R]);
+        let alt = x[idx::ALT];
+        let power = x[idx::POWER];
+        let [throttle, elevator_deg, aileron_deg, rudder_deg] = *u;
+
+        // Air data and engine.
+        let ad = air_data(vt, alt);
+        let power_dot = power_rate(power, commanded_power(throttle));
+        let thrust_lbf = thrust(power, alt, ad.mach);
+
+        // Static and control coefficients.
+        let c = match self.settings.aero {
+            AeroModel::Stevens => {
+                stevens::coefficients(alpha_deg, beta_deg, elevator_deg, aileron_deg, rudder_deg)
+            }
+            AeroModel::Morelli => {
+                // The benchmark hands the polynomials `deg * pi / 180`, with
+                // the angles first scaled by RTOD: keep that rounding.
+                let to_rad = |deg: f64| deg * std::f64::consts::PI / 180.0;
+                morelli::coefficients(&morelli::MorelliInputs {
+                    alpha_rad: to_rad(alpha_deg),
+                    beta_rad: to_rad(beta_deg),
+                    elevator_rad: to_rad(elevator_deg),
+                    aileron_rad: to_rad(aileron_deg),
+                    rudder_rad: to_rad(rudder_deg),
+                    p_radps: p,
+                    q_radps: q,
+                    r_radps: r,
+                    vt_ftps: vt,
+                    xcg,
+                })
+            }
+        };
+
+        // Damping terms and centre-of-gravity transfer.
+        let add_table_damping = match self.settings.aero {
+            AeroModel::Stevens => true,
+            AeroModel::Morelli => self.settings.morelli_table_damping,
+        };
+        let aero::Coefficients {
+            mut cx,
+            mut cy,
+            mut cz,
+            mut cl,
+            mut cm,
+            mut cn,
+        } = c;
+        if add_table_damping {
+            let d = stevens::damping(alpha_deg);
+            let half_over_vt = 0.5 / vt;
+            let b2v = SPAN_FT * half_over_vt;
+            let cq = CHORD_FT * q * half_over_vt;
+            let dxcg = XCG_REF - xcg;
+            cx += cq * d[0];
+            cy += b2v * (d[1] * r + d[2] * p);
+            cz += cq * d[3];
+            cl += b2v * (d[4] * r + d[5] * p);
+            cm = cm + cq * d[6] + cz * dxcg;
+            cn = cn + b2v * (d[7] * r + d[8] * p) - cy * dxcg * CHORD_FT / SPAN_FT;
+        }
+
+        // Body-axis velocity.
+        let (sin_alpha, cos_alpha) = x[idx::ALPHA].sin_cos();
+        let (sin_beta, cos_beta) = x[idx::BETA].sin_cos();
+        let ub = vt * cos_alpha * cos_beta;
+        let vb = vt * sin_beta;
+        let wb = vt * sin_alpha * cos_beta;
+        let (sth, cth) = theta.sin_cos();
+        let (sph, cph) = phi.sin_cos();
+        let (spsi, cpsi) = psi.sin_cos();
+
+        // Force equations.
+        let qs = ad.qbar_psf * WING_AREA_FT2;
+        let qsb = qs * SPAN_FT;
+        let rmqs = RECIP_MASS * qs;
+        let g_cth = G_FTPS2 * cth;
+        let ay_aero = rmqs * cy;
+        let az_aero = rmqs * cz;
+        let udot = r * vb - q * wb - G_FTPS2 * sth + RECIP_MASS * (qs * cx + thrust_lbf);
+        let vdot = p * wb - r * ub + g_cth * sph + ay_aero;
+        let wdot = q * ub - p * vb + g_cth * cph + az_aero;
+        let uw2 = ub * ub + wb * wb;
+        let vt_dot = (ub * udot + vb * vdot + wb * wdot) / vt;
+        let alpha_dot = (ub * wdot - wb * udot) / uw2;
+        let beta_dot = (vt * vdot - vb * vt_dot) * cos_beta / uw2;
+
+        // Kinematics.
+        let q_sph = q * sph;
+        let phi_dot = p + (sth / cth) * (q_sph + r * cph);
+        let theta_dot = q * cph - r * sph;
+        let psi_dot = (q_sph + r * cph) / cth;
+
+        // Moments.
+        let p_dot = (C2 * p + C1 * r + C4 * HE) * q + qsb * (C3 * cl + C4 * cn);
+        let q_dot = (C5 * p - C7 * HE) * r + C6 * (r * r - p * p) + qs * CHORD_FT * C7 * cm;
+        let r_dot = (C8 * p - C2 * r + C9 * HE) * q + qsb * (C4 * cl + C9 * cn);
+
+        // Navigation: body velocity rotated into north, east and up.
+        let t1 = sph * cpsi;
+        let t2 = cph * sth;
+        let t3 = sph * spsi;
+        let north_dot = ub * (cth * cpsi) + vb * (t1 * sth - cph * spsi) + wb * (t2 * cpsi + t3);
+        let east_dot = ub * (cth * spsi) + vb * (t3 * sth + cph * cpsi) + wb * (t2 * spsi - t1);
+        let alt_dot = ub * sth - vb * (sph * cth) - wb * (cph * cth);
+
+        let mut xdot = [0.0; NUM_STATES];
+        xdot[idx::VT] = vt_dot;
+        xdot[idx::ALPHA] = alpha_dot;
+        xdot[idx::BETA] = beta_dot;
+        xdot[idx::PHI] = phi_dot;
+        xdot[idx::THETA] = theta_dot;
+        xdot[idx::PSI] = psi_dot;
+        xdot[idx::P] = p_dot;
+        xdot[idx::Q] = q_dot;
+        xdot[idx::R] = r_dot;
+        xdot[idx::NORTH] = north_dot;
+        xdot[idx::EAST] = east_dot;
+        xdot[idx::ALT] = alt_dot;
+        xdot[idx::POWER] = power_dot;
+
+        // Accelerometer ahead of the centre of gravity.
+        let az_ftps2 = az_aero - ACCEL_ARM_FT * q_dot;
+        let ay_ftps2 = ay_aero + ACCEL_ARM_FT * r_dot;
+        Derivatives {
+            xdot,
+            nz_g: -az_ftps2 / G_FTPS2 - 1.0,
+            ny_g: ay_ftps2 / G_FTPS2,
+            az_ftps2,
+            ay_ftps2,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    /// The benchmark's rounded wings-level trim at 502 ft/s and 1000 ft.
+    fn benchmark_trim() -> (StateVector, ControlVector) {
+        (
+            [
+                502.0, 0.0389, 0.0, 0.0, 0.0389, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1000.0, 9.0567,
+            ],
+            [0.1395, -0.7496, 0.0, 0.0],
+        )
+    }
+
+    #[test]
+    fn rounded_benchmark_trim_is_nearly_steady() {
+        let (x, u) = benchmark_trim();
+        let d = F16::default().derivatives(&x, &u);
+        assert!(d.xdot[idx::VT].abs() < 0.05, "vt_dot {}", d.xdot[idx::VT]);
+        assert!(
+            d.xdot[idx::ALPHA].abs() < 1e-3,
+            "alpha_dot {}",
+            d.xdot[idx::ALPHA]
+        );
+        assert!(d.xdot[idx::Q].abs() < 1e-3, "q_dot {}", d.xdot[idx::Q]);
+        assert_relative_eq!(d.xdot[idx::BETA], 0.0);
+        assert_relative_eq!(d.xdot[idx::P], 0.0);
+        assert_relative_eq!(d.xdot[idx::R], 0.0);
+        assert!(d.nz_g.abs() < 0.01, "Nz {}", d.nz_g);
+        assert_relative_eq!(d.xdot[idx::NORTH], 502.0, max_relative = 1e-6);
+        assert!(d.xdot[idx::ALT].abs() < 1e-6);
+    }
+
+    #[test]
+    fn exact_reference_trim_is_steady() {
+        // Issue 4's exact trim (Stevens tables, 502 ft/s, 1000 ft).
+        let alpha = 0.038_875_056_0;
+        let x = [
+            502.0,
+            alpha,
+            0.0,
+            0.0,
+            alpha,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            1000.0,
+            9.056_665_438_6,
+        ];
+        let u = [0.139_462_048_6, -0.749_578_472_7, 0.0, 0.0];
+        let xdot = F16::default().state_derivative(&x, &u);
+        for (i, v) in xdot.iter().enumerate() {
+            if i != idx::NORTH {
+                assert!(v.abs() < 1e-6, "{}: {v}", idx::STATE_NAMES[i]);
+            }
+        }
+    }
+
+    #[test]
+    fn morelli_flies_close_to_stevens_at_trim() {
+        let (x, u) = benchmark_trim();
+        let s = F16::with_aero(AeroModel::Stevens).derivatives(&x, &u);
+        let m = F16::with_aero(AeroModel::Morelli).derivatives(&x, &u);
+        assert!((s.nz_g - m.nz_g).abs() < 0.2);
+    }
+
+    #[test]
+    fn xcg_is_validated() {
+        let bad = F16Settings {
+            xcg: 1.5,
+            ..F16Settings::default()
+        };
+        assert!(matches!(
+            F16::new(bad),
+            Err(ParameterError::OutOfRange { field: "xcg", .. })
+        ));
+        let nan = F16Settings {
+            xcg: f64::NAN,
+            ..F16Settings::default()
+        };
+        assert!(F16::new(nan).is_err());
+        assert!(F16::new(F16Settings::default()).is_ok());
+    }
+
+    #[test]
+    fn aft_cg_destabilises_pitch() {
+        let (x, u) = benchmark_trim();
+        let mut up = x;
+        up[idx::ALPHA] += 0.02;
+        up[idx::THETA] += 0.02;
+        let fwd = F16::new(F16Settings {
+            xcg: 0.30,
+            ..F16Settings::default()
+        })
+        .map(|m| m.state_derivative(&up, &u)[idx::Q]);
+        let aft = F16::new(F16Settings {
+            xcg: 0.40,
+            ..F16Settings::default()
+        })
+        .map(|m| m.state_derivative(&up, &u)[idx::Q]);
+        assert!(matches!((fwd, aft), (Ok(f), Ok(a)) if a > f));
+    }
+}
