@@ -1,1 +1,21 @@
-//! C2 link models (work in progress).
+//! C2 link models for simulation (WIP).
+
+#![deny(missing_docs)]
+#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
+
+mod error;
+mod gilbert_elliott;
+mod markov;
+mod model;
+mod sampling;
+pub mod seed;
+mod semi_markov;
+mod trace;
+
+pub use error::{LinkError, Result};
+pub use gilbert_elliott::{GeParams, GilbertElliott};
+pub use markov::MarkovLink;
+pub use model::{LinkModel, StartState};
+pub use seed::{SampleRng, Substream, sample_rng, substream_rng};
+pub use semi_markov::{DwellLaw, SemiMarkovLink};
+pub use trace::{LinkTrace, MAX_MASK_LEN, TraceCursor};
