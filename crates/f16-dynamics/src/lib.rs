@@ -10,6 +10,8 @@
 //!   [`ControlVector`]; [`idx`] gives their positions.
 //! - [`Envelope`] reports, as an [`EnvelopeViolation`], when a state leaves
 //!   the region where the data is valid.
+//! - [`trim()`] finds steady flight ([`TrimTarget`], [`TrimCondition`]) by
+//!   bounded Levenberg-Marquardt with `clarabel` QP steps ([`TrimSettings`]).
 //! - [`atmosphere`], [`engine`] and [`aero`] expose the model's parts.
 //!
 //! # Example
@@ -36,9 +38,14 @@ mod envelope;
 mod error;
 mod model;
 mod state;
+mod trim;
 
 pub use aero::AeroModel;
 pub use envelope::{Envelope, EnvelopeViolation};
 pub use error::ParameterError;
 pub use model::{ACCEL_ARM_FT, Derivatives, F16, F16Settings, G_FTPS2, RTOD};
 pub use state::{Control, ControlVector, NUM_CONTROLS, NUM_STATES, State, StateVector, idx};
+pub use trim::{
+    TRIM_VARIABLES, TURN_TRIM_VARIABLES, Trim, TrimCondition, TrimError, TrimSettings, TrimTarget,
+    trim,
+};
