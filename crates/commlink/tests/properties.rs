@@ -77,3 +77,45 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// A delay line returns the pushed value at exact delays: pushed at
+    /// `t_k`, read `d` later with `d` up to `max_delay_s`, for both
+    /// interpolations and any (increasing, irregular) push times.
+    #[test]
+    fn delay_line_returns_pushed_values_at_exact_delays(
+        t0 in -100.0..100.0_f64,
+        steps in proptest::collection::vec(0.01..0.05_f64, 2..300),
+        max_delay in 0.0..0.5_f64,
+        linear in any::<bool>(),
+        frac in 0.0..=1.0_f64,
+    ) {
+        use commlink::{DelayLine, DelayLineSettings, Interpolation};
+        let settings = DelayLineSettings {
+            max_delay_s: max_delay,
+            min_push_interval_s: 0.01,
+            interpolation: if linear { Interpolation::Linear } else { Interpolation::ZeroOrderHold },
+        };
+        let mut line = DelayLine::<2>::new(settings, [0.0, 0.0]).unwrap();
+        let mut t = t0;
+        let mut pushed = Vec::new();
+        for (k, dt) in steps.iter().enumerate() {
+            t += dt;
+            let v = [k as f64, -(k as f64)];
+            line.push(t, v).unwrap();
+            pushed.push((t, v));
+            // Every earlier sample within max_delay of now reads back exactly.
+            let d = frac * max_delay;
+            let now = t;
+            // The last sample at or before now - d is what ZOH must return.
+            if let Some(&(tk, vk)) = pushed.iter().rev().find(|(tk, _)| *tk <= now - d) {
+                let exact = line.delayed(tk + d, d).unwrap();
+                // Exact (bit patterns): the read snaps onto the pushed time
+                // despite rounding in (tk + d) - d, then returns the sample.
+                prop_assert_eq!(exact.map(f64::to_bits), vk.map(f64::to_bits));
+            }
+        }
+    }
+}

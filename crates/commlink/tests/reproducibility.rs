@@ -73,3 +73,24 @@ fn a_longer_horizon_extends_the_same_trace() {
         &long.switches_s()[..short.switches_s().len()]
     );
 }
+
+/// Pins the stream: the first switches of one sample. A change here changes
+/// every Monte Carlo result of the project and is a breaking change (of the
+/// seeding scheme in `seed.rs` or of the samplers in `sampling.rs`). The
+/// tolerance allows for last-bit differences of the platform's `ln`.
+#[test]
+fn golden_first_switches() {
+    let link = MarkovLink::paper(0.9).unwrap();
+    let trace = link.trace_for_sample(2024, 0, 150.0).unwrap();
+    let got: Vec<f64> = trace.switches_s().iter().take(4).copied().collect();
+    let golden: [f64; 4] = [
+        1.827_446_320_600_949_2,
+        6.320_862_032_920_733,
+        17.895_464_492_472_41,
+        20.544_870_006_972_832,
+    ];
+    assert_eq!(got.len(), golden.len());
+    for (g, e) in got.iter().zip(golden) {
+        approx::assert_relative_eq!(*g, e, max_relative = 1e-12);
+    }
+}

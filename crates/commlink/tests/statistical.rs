@@ -117,3 +117,129 @@ fn random_start_times_get_through_with_probability_p_comm() {
         "(b) got {got}, P_comm {expected}"
     );
 }
+
+#[test]
+fn gilbert_elliott_mapping_keeps_the_ctmc_loss_rate() {
+    use commlink::{GeParams, GilbertElliott};
+    let rates = LinkRates::new(0.6, 0.15).unwrap(); // P_A = 0.8
+    let dt = 0.1;
+    let ge = GilbertElliott::from_ctmc(rates, dt, StartState::Stationary).unwrap();
+    let unavailability = 1.0 - rates.availability().get();
+    let p: GeParams = ge.params();
+    approx::assert_relative_eq!(
+        ge.params().loss_rate().get(),
+        unavailability,
+        max_relative = 1e-12
+    );
+
+    // Empirical loss rate of the GE chain over n packets. The packet states
+    // are a Markov chain with second eigenvalue rho = 1 - p - r = e^{-nu dt};
+    // the variance of the loss fraction is pi_B pi_G (1 + rho) / (1 - rho) / n.
+    let n = 200_000;
+    let mut out = Vec::new();
+    ge.sample_deliveries_into(n, &mut sample_rng(6, 0), &mut out);
+    let lost = out.iter().filter(|d| !**d).count() as f64 / n as f64;
+    let rho = 1.0 - p.p.get() - p.r.get();
+    let tol =
+        Z * (unavailability * (1.0 - unavailability) * (1.0 + rho) / (1.0 - rho) / n as f64).sqrt();
+    assert!(
+        (lost - unavailability).abs() < tol,
+        "GE loss {lost}, tol {tol}"
+    );
+
+    // The CTMC it was mapped from, observed at the same send instants, loses
+    // the same fraction (same variance formula: it is the same chain).
+    let trace = MarkovLink::new(rates, StartState::Stationary)
+        .trace_for_sample(6, 1, dt * n as f64)
+        .unwrap();
+    let mask = trace.mask(dt).unwrap();
+    let ctmc_lost = mask.iter().filter(|on| !**on).count() as f64 / mask.len() as f64;
+    assert!(
+        (ctmc_lost - unavailability).abs() < tol,
+        "CTMC loss {ctmc_lost}"
+    );
+}
+
+#[test]
+fn semi_markov_availability_and_stationary_start() {
+    use commlink::{DwellLaw, SemiMarkovLink};
+    // Heavy-tailed Weibull outages (k = 0.6, mean 2 Gamma(1 + 1/0.6) s) and
+    // log-normal on periods (mean 20 s, cv 1).
+    let link = SemiMarkovLink::new(
+        DwellLaw::log_normal_from_mean(20.0, 1.0).unwrap(),
+        DwellLaw::weibull(0.6, 2.0).unwrap(),
+    )
+    .with_start(StartState::Stationary);
+    let p_a = link.availability().get();
+
+    // A stationary start is on with probability P_A at any fixed time if the
+    // first dwell has the residual-life law; a full first dwell would bias
+    // P(on at t) for small t. Independent traces: Bernoulli tolerance.
+    let n = 20_000;
+    let mut rng = sample_rng(7, 0);
+    let (mut on0, mut on1) = (0, 0);
+    for _ in 0..n {
+        let t = link.sample_trace(1.0, &mut rng).unwrap();
+        on0 += usize::from(t.is_on(0.0));
+        on1 += usize::from(t.is_on(1.0));
+    }
+    let tol = bernoulli_tol(p_a, n);
+    for (name, k) in [("t = 0", on0), ("t = 1 s", on1)] {
+        let got = k as f64 / n as f64;
+        assert!((got - p_a).abs() < tol, "{name}: {got} vs P_A {p_a}");
+    }
+
+    // Long-run time average over a batch of independent 2000 s traces. The
+    // tolerance uses the spread of the batch means (CLT over 200 batches).
+    let batches = 200;
+    let fr: Vec<f64> = (0..batches)
+        .map(|_| link.sample_trace(2_000.0, &mut rng).unwrap().on_fraction())
+        .collect();
+    let mean = fr.iter().sum::<f64>() / f64::from(batches);
+    let sd = (fr.iter().map(|f| (f - mean).powi(2)).sum::<f64>() / f64::from(batches - 1)).sqrt();
+    let tol = Z * sd / f64::from(batches).sqrt();
+    assert!(
+        (mean - p_a).abs() < tol,
+        "time average {mean} vs P_A {p_a}, tol {tol}"
+    );
+}
+
+#[test]
+fn channel_whole_message_rule_delivers_with_probability_p_comm() {
+    use commlink::{ChannelSettings, DeliveryRule, LatencyModel, PacketChannel, SendOutcome};
+    let rates = LinkRates::paper(0.85).unwrap();
+    let tau_msg = 448.0 / 2400.0;
+    let eps = 0.3;
+    let expected = rates
+        .communicability(Seconds::new(tau_msg).unwrap(), Seconds::new(eps).unwrap())
+        .get();
+    let n = 20_000;
+    // Sends 20 s apart on a stationary trace: nearly independent trials.
+    let spacing = 20.0;
+    let trace = MarkovLink::new(rates, StartState::Stationary)
+        .trace_for_sample(8, 0, spacing * n as f64 + 1.0)
+        .unwrap();
+    let settings = ChannelSettings {
+        latency: LatencyModel::constant(eps).unwrap(),
+        tau_msg_s: tau_msg,
+        delivery: DeliveryRule::OnForWholeMessage,
+        ..ChannelSettings::default()
+    };
+    let mut ch = PacketChannel::<1>::new(settings).unwrap();
+    let mut cursor = trace.cursor();
+    let mut rng = substream_rng(8, 0, Substream::UPLINK);
+    let mut ok = 0_u32;
+    for k in 0..n {
+        let t = spacing * k as f64 + 3.7;
+        if let SendOutcome::Scheduled { .. } = ch.send(t, [0.0], &mut cursor, &mut rng).unwrap() {
+            ok += 1;
+        }
+        ch.poll(t + 1.0);
+    }
+    let got = f64::from(ok) / n as f64;
+    assert!(
+        (got - expected).abs() < bernoulli_tol(expected, n),
+        "got {got}, P_comm {expected}"
+    );
+    assert_eq!(ch.stats().delivered, u64::from(ok));
+}
