@@ -36,7 +36,7 @@ fn sampling(c: &mut Criterion) {
     let link = MarkovLink::paper(0.5).unwrap();
     let mut rng = sample_rng(2, 0);
     let mut trace = LinkTrace::default();
-    group.bench_function("P_A=0.5_horizon_20000s_(~5000_switches)", |b| {
+    group.bench_function("P_A=0.5_horizon_20000s_(~10000_switches)", |b| {
         b.iter(|| {
             link.sample_trace_into(black_box(20_000.0), &mut rng, &mut trace)
                 .unwrap();
