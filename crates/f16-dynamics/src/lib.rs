@@ -12,6 +12,9 @@
 //!   the region where the data is valid.
 //! - [`trim()`] finds steady flight ([`TrimTarget`], [`TrimCondition`]) by
 //!   bounded Levenberg-Marquardt with `clarabel` QP steps ([`TrimSettings`]).
+//! - [`linearize()`] gives the numerical `A, B, C, D` ([`LinearModel`]) with
+//!   the benchmark's output vector and documented conventions
+//!   ([`OutputOptions`]).
 //! - [`atmosphere`], [`engine`] and [`aero`] expose the model's parts.
 //!
 //! # Example
@@ -36,6 +39,7 @@ pub mod atmosphere;
 pub mod engine;
 mod envelope;
 mod error;
+pub mod linearize;
 mod model;
 mod state;
 mod trim;
@@ -43,6 +47,7 @@ mod trim;
 pub use aero::AeroModel;
 pub use envelope::{Envelope, EnvelopeViolation};
 pub use error::ParameterError;
+pub use linearize::{LinearModel, LinearizeSettings, OutputOptions, linearize};
 pub use model::{ACCEL_ARM_FT, Derivatives, F16, F16Settings, G_FTPS2, RTOD};
 pub use state::{Control, ControlVector, NUM_CONTROLS, NUM_STATES, State, StateVector, idx};
 pub use trim::{
