@@ -44,6 +44,10 @@ mod model;
 mod state;
 mod trim;
 
+/// The linear-algebra crate of [`LinearModel`]'s matrices, re-exported so
+/// users need not pin a matching version.
+pub use nalgebra;
+
 pub use aero::AeroModel;
 pub use envelope::{Envelope, EnvelopeViolation};
 pub use error::ParameterError;
