@@ -6,5 +6,11 @@
 //!
 //! - [`rcp`]: closed-form Required Communication Performance metrics
 //!   (the `rcp-metrics` crate).
+//! - [`link`]: sampled C2 link traces, latency, delay lines and packet
+//!   channels (the `commlink` crate).
+//! - [`f16`]: the nonlinear F-16 model, envelope check, trim and
+//!   linearization (the `f16-dynamics` crate).
 
+pub use commlink as link;
+pub use f16_dynamics as f16;
 pub use rcp_metrics as rcp;
