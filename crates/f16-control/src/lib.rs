@@ -1,5 +1,13 @@
-//! Flight control of the AeroBench F-16 (work in progress): a
-//! continuous-time algebraic Riccati solver and LQR design on `faer`.
+//! Flight control of the AeroBench F-16 as flown by the paper.
+//!
+//! - [`riccati`]: a checked continuous-time algebraic Riccati solver on
+//!   `faer` and [`lqr`] design (`K = R^{-1} B^T P`).
+//! - [`lowlevel`]: the LQR inner loop with integral action
+//!   ([`LowLevelController`], gains [`LqrGains`], [`Equilibrium`],
+//!   [`ControlLimits`]) and the 16-state closed-loop derivative
+//!   ([`LowLevelController::closed_loop`]).
+//! - [`autopilot`]: the [`Autopilot`] trait and the benchmark's
+//!   [`WaypointAutopilot`].
 //!
 //! # Example
 //! The double integrator `x'' = u` with `Q = I`, `R = 1` has the LQR gain
@@ -22,8 +30,17 @@
 #![deny(missing_docs)]
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
+pub mod autopilot;
 mod error;
+pub mod lowlevel;
 pub mod riccati;
 
+pub use autopilot::{
+    Autopilot, AutopilotError, Waypoint, WaypointAutopilot, WaypointAutopilotSettings,
+};
 pub use error::{ControlError, Result};
+pub use lowlevel::{
+    ClosedLoopOutput, ClosedLoopState, ControlLimits, Equilibrium, LowLevelController, LqrGains,
+    NUM_CLOSED_LOOP_STATES, References,
+};
 pub use riccati::{CareSolution, RiccatiSettings, lqr, solve_care};

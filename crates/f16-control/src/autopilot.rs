@@ -1,0 +1,358 @@
+//! High-level autopilots: the [`Autopilot`] trait and the benchmark's
+//! [`WaypointAutopilot`].
+//!
+//! An autopilot turns the aircraft state into the inner loop's
+//! [`References`] `[Nz_ref, ps_ref, Ny_r_ref, throttle]`. It may keep a
+//! discrete mode (e.g. the waypoint it is flying to) that changes only at
+//! discrete instants chosen by the simulator ([`Autopilot::advance`]); between
+//! them [`Autopilot::references`] is a pure function of the state, so a
+//! simulator can call it inside integrator stages and on delayed states.
+
+use std::f64::consts::PI;
+
+use f16_dynamics::{StateVector, idx};
+
+use crate::lowlevel::References;
+
+/// A high-level controller producing inner-loop references.
+///
+/// Implement it to fly your own guidance law; a simulator may run it on the
+/// aircraft (no delay) or on the remote pilot station (on delayed states).
+pub trait Autopilot {
+    /// The references for aircraft state `x` in the current mode. Must not
+    /// change the mode; called many times per step.
+    fn references(&self, x: &StateVector) -> References;
+
+    /// Updates the discrete mode at time `t_s` (s) from state `x`; returns
+    /// `true` if the mode changed (a discontinuity of the references).
+    fn advance(&mut self, t_s: f64, x: &StateVector) -> bool;
+
+    /// Whether the autopilot's task is over at time `t_s` (s).
+    fn is_finished(&self, t_s: f64) -> bool;
+
+    /// Returns to the initial mode.
+    fn reset(&mut self);
+}
+
+/// A waypoint: east, north and altitude in ft.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Waypoint {
+    /// East position, ft.
+    pub east_ft: f64,
+    /// North position, ft.
+    pub north_ft: f64,
+    /// Altitude, ft.
+    pub alt_ft: f64,
+}
+
+impl Waypoint {
+    /// A waypoint at `(east_ft, north_ft, alt_ft)`.
+    #[must_use]
+    pub const fn new(east_ft: f64, north_ft: f64, alt_ft: f64) -> Self {
+        Self {
+            east_ft,
+            north_ft,
+            alt_ft,
+        }
+    }
+
+    /// Slant range (ft) from aircraft state `x`:
+    /// `sqrt(hr^2 + dh^2)` with the horizontal range `hr = sqrt(de^2 + dn^2)`.
+    #[must_use]
+    pub fn slant_range_ft(&self, x: &StateVector) -> f64 {
+        let de = self.east_ft - x[idx::EAST];
+        let dn = self.north_ft - x[idx::NORTH];
+        let dh = self.alt_ft - x[idx::ALT];
+        let hr = (de * de + dn * dn).sqrt();
+        (hr * hr + dh * dh).sqrt()
+    }
+}
+
+/// Gains and limits of [`WaypointAutopilot`], defaults from the benchmark.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WaypointAutopilotSettings {
+    /// Airspeed held, ft/s. By default, this is 550.
+    pub airspeed_ftps: f64,
+    /// Proportional throttle gain, per ft/s of airspeed error; the throttle
+    /// reference is clipped to `[0, 1]`. By default, this is 0.25.
+    pub throttle_gain: f64,
+    /// Altitude gain, g per ft of altitude error. By default, this is 0.005.
+    pub altitude_gain: f64,
+    /// Climb-rate gain, g per ft/s of `h_dot = vt sin(gamma)`. By default,
+    /// this is 0.02.
+    pub climb_rate_gain: f64,
+    /// Heading gain, rad of bank per rad of heading error. By default, this
+    /// is 5.
+    pub heading_gain: f64,
+    /// Yaw-rate damping of the bank command, rad per rad/s. By default, this
+    /// is 0.5.
+    pub yaw_rate_gain: f64,
+    /// Largest bank command, deg. By default, this is 65.
+    pub max_bank_deg: f64,
+    /// Bank-angle gain of the roll-rate command, 1/s. By default, this is
+    /// 0.75.
+    pub roll_gain: f64,
+    /// Roll-rate damping of the roll-rate command. By default, this is 0.5.
+    pub roll_rate_gain: f64,
+    /// Range of the `Nz_ref` command, g. By default, this is `[-1, 4]`.
+    pub nz_limits_g: [f64; 2],
+    /// At or above the target altitude and banked at least this much (deg),
+    /// no negative g is commanded (`Nz_ref >= 0`). By default, this is 15.
+    pub no_negative_g_bank_deg: f64,
+    /// A waypoint is captured within this slant range, ft (strictly less).
+    /// By default, this is 250.
+    pub capture_range_ft: f64,
+    /// The task ends this long after the last capture, s (strictly more).
+    /// By default, this is 5.
+    pub finish_delay_s: f64,
+}
+
+impl Default for WaypointAutopilotSettings {
+    fn default() -> Self {
+        Self {
+            airspeed_ftps: 550.0,
+            throttle_gain: 0.25,
+            altitude_gain: 0.005,
+            climb_rate_gain: 0.02,
+            heading_gain: 5.0,
+            yaw_rate_gain: 0.5,
+            max_bank_deg: 65.0,
+            roll_gain: 0.75,
+            roll_rate_gain: 0.5,
+            nz_limits_g: [-1.0, 4.0],
+            no_negative_g_bank_deg: 15.0,
+            capture_range_ft: 250.0,
+            finish_delay_s: 5.0,
+        }
+    }
+}
+
+/// Wraps an angle to `(-pi, pi]` (floored modulo, as the benchmark).
+#[inline]
+#[must_use]
+pub fn wrap_to_pi(a: f64) -> f64 {
+    let r = a.rem_euclid(2.0 * PI);
+    if r > PI { r - 2.0 * PI } else { r }
+}
+
+/// Degrees to radians as `deg * (pi / 180)`.
+#[inline]
+fn deg2rad(deg: f64) -> f64 {
+    deg * (PI / 180.0)
+}
+
+/// Flight-path angle `gamma` (rad) of aircraft state `x`:
+/// `asin((cos a sin th - sin a cos th cos ph) cos b - cos th sin ph sin b)`.
+#[inline]
+#[must_use]
+pub fn flight_path_angle(x: &StateVector) -> f64 {
+    let (a, b) = (x[idx::ALPHA], x[idx::BETA]);
+    let (ph, th) = (x[idx::PHI], x[idx::THETA]);
+    ((a.cos() * th.sin() - a.sin() * th.cos() * ph.cos()) * b.cos() - th.cos() * ph.sin() * b.sin())
+        .asin()
+}
+
+/// The benchmark's waypoint follower: airspeed hold by throttle, altitude
+/// hold by `Nz_ref` with a level-turn term, heading by a bank command turned
+/// into a stability roll-rate command; after the last waypoint, wings level
+/// at the last altitude, finished [`WaypointAutopilotSettings::finish_delay_s`]
+/// later.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WaypointAutopilot {
+    settings: WaypointAutopilotSettings,
+    waypoints: Vec<Waypoint>,
+    target: usize,
+    done_time_s: Option<f64>,
+}
+
+impl WaypointAutopilot {
+    /// An autopilot flying `waypoints` in order with `settings`.
+    ///
+    /// # Errors
+    /// [`AutopilotError`] for an empty list or a non-finite coordinate.
+    pub fn new(
+        waypoints: Vec<Waypoint>,
+        settings: WaypointAutopilotSettings,
+    ) -> Result<Self, AutopilotError> {
+        if waypoints.is_empty() {
+            return Err(AutopilotError::NoWaypoints);
+        }
+        for (i, w) in waypoints.iter().enumerate() {
+            for (field, v) in [
+                ("east_ft", w.east_ft),
+                ("north_ft", w.north_ft),
+                ("alt_ft", w.alt_ft),
+            ] {
+                if !v.is_finite() {
+                    return Err(AutopilotError::NonFiniteWaypoint {
+                        index: i,
+                        field,
+                        value: v,
+                    });
+                }
+            }
+        }
+        Ok(Self {
+            settings,
+            waypoints,
+            target: 0,
+            done_time_s: None,
+        })
+    }
+
+    /// The settings.
+    #[must_use]
+    pub fn settings(&self) -> &WaypointAutopilotSettings {
+        &self.settings
+    }
+
+    /// The waypoints.
+    #[must_use]
+    pub fn waypoints(&self) -> &[Waypoint] {
+        &self.waypoints
+    }
+
+    /// The index of the waypoint being flown to; equal to the number of
+    /// waypoints once all are captured.
+    #[must_use]
+    pub fn target_index(&self) -> usize {
+        self.target
+    }
+
+    /// Sets the target waypoint (e.g. when a simulator locates captures
+    /// itself); `index >= len` means done, with the done time `t_s`.
+    pub fn set_target(&mut self, index: usize, t_s: f64) {
+        self.target = index.min(self.waypoints.len());
+        self.done_time_s = (self.target == self.waypoints.len()).then_some(t_s);
+    }
+
+    /// When the last waypoint was captured, s.
+    #[must_use]
+    pub fn done_time_s(&self) -> Option<f64> {
+        self.done_time_s
+    }
+
+    fn throttle(&self, x: &StateVector) -> f64 {
+        let s = &self.settings;
+        (s.throttle_gain * (s.airspeed_ftps - x[idx::VT])).clamp(0.0, 1.0)
+    }
+
+    /// `Nz` command of the altitude loop (before the turn term).
+    fn nz_altitude(&self, x: &StateVector, alt_cmd_ft: f64) -> f64 {
+        let s = &self.settings;
+        let h_dot = x[idx::VT] * flight_path_angle(x).sin();
+        s.altitude_gain * (alt_cmd_ft - x[idx::ALT]) - s.climb_rate_gain * h_dot
+    }
+
+    fn clip_nz(&self, nz: f64) -> f64 {
+        let [lo, hi] = self.settings.nz_limits_g;
+        nz.min(hi).max(lo)
+    }
+
+    /// The heading command (rad) to waypoint `w`:
+    /// `psi_cmd = wrap(pi/2 - atan2(d_north, d_east))`.
+    #[must_use]
+    pub fn heading_command_rad(w: &Waypoint, x: &StateVector) -> f64 {
+        let de = w.east_ft - x[idx::EAST];
+        let dn = w.north_ft - x[idx::NORTH];
+        wrap_to_pi(PI / 2.0 - dn.atan2(de))
+    }
+
+    /// The bank command (rad) that tracks heading `psi_cmd`.
+    #[must_use]
+    pub fn bank_command_rad(&self, x: &StateVector, psi_cmd: f64) -> f64 {
+        let s = &self.settings;
+        let max = deg2rad(s.max_bank_deg);
+        let phi = s.heading_gain * wrap_to_pi(psi_cmd - wrap_to_pi(x[idx::PSI]))
+            - s.yaw_rate_gain * x[idx::R];
+        phi.min(max).max(-max)
+    }
+
+    fn roll_rate_command(&self, x: &StateVector, phi_cmd: f64) -> f64 {
+        let s = &self.settings;
+        s.roll_gain * (phi_cmd - x[idx::PHI]) - s.roll_rate_gain * x[idx::P]
+    }
+}
+
+impl Autopilot for WaypointAutopilot {
+    fn references(&self, x: &StateVector) -> References {
+        let throttle = self.throttle(x);
+        let Some(w) = self.waypoints.get(self.target) else {
+            // Done: wings level, hold the last waypoint's altitude.
+            let last_alt = self.waypoints.last().map_or(x[idx::ALT], |w| w.alt_ft);
+            return References {
+                nz_g: self.clip_nz(self.nz_altitude(x, last_alt)),
+                ps_radps: self.roll_rate_command(x, 0.0),
+                ny_r: 0.0,
+                throttle,
+            };
+        };
+        let phi_cmd = self.bank_command_rad(x, Self::heading_command_rad(w, x));
+        let phi = x[idx::PHI];
+        let nz_alt = self.nz_altitude(x, w.alt_ft);
+        // Level-turn load factor 1/cos(phi) - 1 (exactly 0 wings level).
+        #[allow(clippy::float_cmp, reason = "the benchmark tests phi == 0 exactly")]
+        let nz_roll = if phi == 0.0 {
+            0.0
+        } else {
+            1.0 / phi.cos() - 1.0
+        };
+        let climbing = w.alt_ft - x[idx::ALT] > 0.0;
+        let nz = if climbing || phi.abs() < deg2rad(self.settings.no_negative_g_bank_deg) {
+            nz_alt + nz_roll
+        } else {
+            // At or above the target in a bank: no negative g.
+            (nz_alt + nz_roll).max(0.0)
+        };
+        References {
+            nz_g: self.clip_nz(nz),
+            ps_radps: self.roll_rate_command(x, phi_cmd),
+            ny_r: 0.0,
+            throttle,
+        }
+    }
+
+    fn advance(&mut self, t_s: f64, x: &StateVector) -> bool {
+        let Some(w) = self.waypoints.get(self.target) else {
+            return false;
+        };
+        if w.slant_range_ft(x) < self.settings.capture_range_ft {
+            self.target += 1;
+            if self.target == self.waypoints.len() {
+                self.done_time_s = Some(t_s);
+            }
+            true
+        } else {
+            false
+        }
+    }
+
+    fn is_finished(&self, t_s: f64) -> bool {
+        self.done_time_s
+            .is_some_and(|d| t_s > d + self.settings.finish_delay_s)
+    }
+
+    fn reset(&mut self) {
+        self.target = 0;
+        self.done_time_s = None;
+    }
+}
+
+/// Bad autopilot configuration.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum AutopilotError {
+    /// The waypoint list is empty.
+    #[error("`waypoints` must hold at least one waypoint")]
+    NoWaypoints,
+    /// A waypoint coordinate is NaN or infinite.
+    #[error("waypoint {index}: `{field}` must be finite, got {value}")]
+    NonFiniteWaypoint {
+        /// Position in the list.
+        index: usize,
+        /// `east_ft`, `north_ft` or `alt_ft`.
+        field: &'static str,
+        /// The value given.
+        value: f64,
+    },
+}
