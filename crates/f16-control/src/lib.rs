@@ -8,6 +8,9 @@
 //!   ([`LowLevelController::closed_loop`]).
 //! - [`autopilot`]: the [`Autopilot`] trait and the benchmark's
 //!   [`WaypointAutopilot`].
+//! - [`design`]: the benchmark's gain design pipeline (trim, linearize,
+//!   augmented systems, LQR) at any design point and weights
+//!   ([`DesignSettings`], [`design()`]).
 //!
 //! # Example
 //! The double integrator `x'' = u` with `Q = I`, `R = 1` has the LQR gain
@@ -31,6 +34,7 @@
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
 pub mod autopilot;
+pub mod design;
 mod error;
 pub mod lowlevel;
 pub mod riccati;
@@ -38,6 +42,7 @@ pub mod riccati;
 pub use autopilot::{
     Autopilot, AutopilotError, Waypoint, WaypointAutopilot, WaypointAutopilotSettings,
 };
+pub use design::{Design, DesignError, DesignSettings, LqrWeights, design};
 pub use error::{ControlError, Result};
 pub use lowlevel::{
     ClosedLoopOutput, ClosedLoopState, ControlLimits, Equilibrium, LowLevelController, LqrGains,

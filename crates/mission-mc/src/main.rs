@@ -4,6 +4,8 @@
 //! - `rpas rcp`: the closed-form Required Communication Performance metrics
 //!   of a two-state Markov C2 link and a compliance table against an RCP
 //!   specification.
+//! - `rpas trim`, `rpas lqr`: trim of the F-16 and the LQR inner-loop
+//!   design.
 //!
 //! Bad flags (unknown, malformed or out of range) print a message naming the
 //! flag and the allowed range and exit with code 2.
@@ -12,6 +14,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod design_cmd;
 mod rcp_cmd;
 
 /// How the C2 link's latency and loss change the chance that a remotely
@@ -28,12 +31,18 @@ enum Command {
     /// Closed-form RCP metrics of a two-state Markov link: availability,
     /// continuity, communicability, transaction time and RCP compliance.
     Rcp(rcp_cmd::RcpArgs),
+    /// Steady-flight trim of the F-16 (level, climb, turn or pull-up).
+    Trim(design_cmd::TrimArgs),
+    /// The benchmark's LQR inner-loop design at a trim point and weights.
+    Lqr(design_cmd::LqrArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Rcp(args) => rcp_cmd::run(&args),
+        Command::Trim(args) => design_cmd::run_trim(&args),
+        Command::Lqr(args) => design_cmd::run_lqr(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,93 @@
+//! The design pipeline (trim -> linearize -> augmented systems -> LQR)
+//! reproduces the benchmark's published gains.
+
+use f16_control::{DesignSettings, LqrGains, LqrWeights, design};
+
+fn assert_rel(got: f64, want: f64, tol: f64, what: &str) {
+    let err = (got - want).abs() / want.abs();
+    println!("{what}: relative error {err:.2e}");
+    assert!(
+        err <= tol,
+        "{what}: got {got}, want {want}, relative error {err:e} > {tol:e}"
+    );
+}
+
+#[test]
+fn longitudinal_gains_match_the_benchmark() {
+    let d = design(&DesignSettings::default()).unwrap();
+    let want = LqrGains::aerobench().k_long;
+    for j in 0..3 {
+        assert_rel(d.gains.k_long[j], want[j], 1e-6, &format!("K_long[{j}]"));
+    }
+    assert!(d.trim.residual_norm < 1e-10);
+}
+
+#[test]
+fn manual_lateral_gains_match_the_matlab_benchmark() {
+    let d = design(&DesignSettings::default()).unwrap();
+    let want = LqrGains::aerobench_matlab().k_lat;
+    for i in 0..2 {
+        for j in 0..5 {
+            assert_rel(
+                d.gains.k_lat[i][j],
+                want[i][j],
+                1e-6,
+                &format!("K_lat[{i}][{j}]"),
+            );
+        }
+    }
+}
+
+#[test]
+fn optimized_lateral_gains_match_the_python_benchmark() {
+    let settings = DesignSettings {
+        weights: LqrWeights::aerobench_python(),
+        ..DesignSettings::default()
+    };
+    let d = design(&settings).unwrap();
+    let want = LqrGains::aerobench().k_lat;
+    for i in 0..2 {
+        for j in 0..5 {
+            assert_rel(
+                d.gains.k_lat[i][j],
+                want[i][j],
+                1e-4,
+                &format!("K_lat[{i}][{j}]"),
+            );
+        }
+    }
+}
+
+#[test]
+fn bad_weights_are_named() {
+    let mut settings = DesignSettings::default();
+    settings.weights.q_lat[3] = -1.0;
+    let e = design(&settings).unwrap_err();
+    assert!(e.to_string().contains("q_lat[3]"), "{e}");
+    let mut settings = DesignSettings::default();
+    settings.weights.r_long = 0.0;
+    assert!(
+        design(&settings)
+            .unwrap_err()
+            .to_string()
+            .contains("r_long")
+    );
+}
+
+#[test]
+fn a_design_at_another_point_stabilizes_its_linear_model() {
+    let settings = DesignSettings {
+        vt_ftps: 700.0,
+        alt_ft: 10_000.0,
+        ..DesignSettings::default()
+    };
+    let d = design(&settings).unwrap();
+    assert!(
+        d.longitudinal
+            .closed_loop_eigenvalues
+            .iter()
+            .all(|l| l.re < 0.0)
+    );
+    assert!(d.lateral.closed_loop_eigenvalues.iter().all(|l| l.re < 0.0));
+    assert!((d.equilibrium.x[0] - 700.0).abs() < 1e-9);
+}

@@ -1,0 +1,100 @@
+//! End-to-end tests of `rpas trim` and `rpas lqr`.
+
+use std::process::{Command, Output};
+
+fn rpas(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rpas"))
+        .args(args)
+        .output()
+        .expect("the rpas binary runs")
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = rpas(args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("stdout is one JSON object")
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+#[test]
+fn trim_json_reproduces_the_reference_trim() {
+    let v = json(&[
+        "trim", "--vt", "502", "--alt", "1000", "--aero", "stevens", "--json",
+    ]);
+    // The reference's trim (see crates/f16-dynamics/test_data).
+    assert!(rel(v["alpha_rad"].as_f64().unwrap(), 0.038_875_055_965_889_62) < 1e-10);
+    assert!(rel(v["throttle"].as_f64().unwrap(), 0.139_462_048_638_877_9) < 1e-10);
+    assert!(
+        rel(
+            v["elevator_deg"].as_f64().unwrap(),
+            -0.749_578_472_747_195_8
+        ) < 1e-10
+    );
+    assert!(rel(v["power"].as_f64().unwrap(), 9.056_665_438_6) < 1e-9);
+    assert!(v["residual"].as_f64().unwrap() < 1e-10);
+}
+
+#[test]
+fn lqr_json_gives_the_benchmark_gains_by_default() {
+    let v = json(&["lqr", "--json"]);
+    let k_long: Vec<f64> = v["k_long"][0]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let want = [
+        -156.880_150_672_347_5,
+        -31.037_008_068_526_642,
+        -38.729_833_462_163_17,
+    ];
+    for (g, w) in k_long.iter().zip(want) {
+        assert!(rel(*g, w) < 1e-6, "{g} vs {w}");
+    }
+    assert_eq!(v["k_lat"].as_array().unwrap().len(), 2);
+    assert_eq!(v["k_lat"][0].as_array().unwrap().len(), 5);
+    assert!(rel(v["k_lat"][1][4].as_f64().unwrap(), -53.726_359_058_926_05) < 1e-6);
+}
+
+#[test]
+fn lqr_weights_change_the_design() {
+    let v = json(&[
+        "lqr",
+        "--json",
+        "--q-long",
+        "100,0,150",
+        "--vt",
+        "600",
+        "--alt",
+        "5000",
+    ]);
+    let k0 = v["k_long"][0][0].as_f64().unwrap();
+    assert!(rel(k0, -156.88) > 0.05, "weights had no effect: {k0}");
+}
+
+fn assert_bad(args: &[&str], needle: &str) {
+    let out = rpas(args);
+    assert_eq!(out.status.code(), Some(2), "args {args:?}");
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(needle),
+        "stderr for {args:?} lacks {needle:?}: {err}"
+    );
+}
+
+#[test]
+fn bad_design_flags_exit_2_and_name_the_flag() {
+    assert_bad(&["lqr", "--q-long", "1,2"], "--q-long");
+    assert_bad(&["lqr", "--q-lat", "0,0,0,-1,1"], "--q-lat");
+    assert_bad(&["lqr", "--r-lat", "1,0"], "r_lat[1]");
+    assert_bad(&["trim", "--aero", "boeing"], "--aero");
+    assert_bad(&["trim", "--vt", "nan"], "--vt");
+    assert_bad(&["trim", "--vt", "-5"], "vt_ftps");
+}
