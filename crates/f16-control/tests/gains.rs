@@ -12,12 +12,20 @@ fn assert_rel(got: f64, want: f64, tol: f64, what: &str) {
     );
 }
 
+fn assert_lat(got: &[[f64; 5]; 2], want: &[[f64; 5]; 2], tol: f64) {
+    for (i, (g_row, w_row)) in got.iter().zip(want).enumerate() {
+        for (j, (g, w)) in g_row.iter().zip(w_row).enumerate() {
+            assert_rel(*g, *w, tol, &format!("K_lat[{i}][{j}]"));
+        }
+    }
+}
+
 #[test]
 fn longitudinal_gains_match_the_benchmark() {
     let d = design(&DesignSettings::default()).unwrap();
     let want = LqrGains::aerobench().k_long;
-    for j in 0..3 {
-        assert_rel(d.gains.k_long[j], want[j], 1e-6, &format!("K_long[{j}]"));
+    for (j, (got, want)) in d.gains.k_long.iter().zip(want).enumerate() {
+        assert_rel(*got, want, 1e-6, &format!("K_long[{j}]"));
     }
     assert!(d.trim.residual_norm < 1e-10);
 }
