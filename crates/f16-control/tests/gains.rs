@@ -34,16 +34,7 @@ fn longitudinal_gains_match_the_benchmark() {
 fn manual_lateral_gains_match_the_matlab_benchmark() {
     let d = design(&DesignSettings::default()).unwrap();
     let want = LqrGains::aerobench_matlab().k_lat;
-    for i in 0..2 {
-        for j in 0..5 {
-            assert_rel(
-                d.gains.k_lat[i][j],
-                want[i][j],
-                1e-6,
-                &format!("K_lat[{i}][{j}]"),
-            );
-        }
-    }
+    assert_lat(&d.gains.k_lat, &want, 1e-6);
 }
 
 #[test]
@@ -54,16 +45,7 @@ fn optimized_lateral_gains_match_the_python_benchmark() {
     };
     let d = design(&settings).unwrap();
     let want = LqrGains::aerobench().k_lat;
-    for i in 0..2 {
-        for j in 0..5 {
-            assert_rel(
-                d.gains.k_lat[i][j],
-                want[i][j],
-                1e-4,
-                &format!("K_lat[{i}][{j}]"),
-            );
-        }
-    }
+    assert_lat(&d.gains.k_lat, &want, 1e-4);
 }
 
 #[test]
