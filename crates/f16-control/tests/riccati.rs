@@ -201,3 +201,27 @@ proptest! {
         prop_assert!(sol.relative_residual <= 1e-12, "{}", sol.relative_residual);
     }
 }
+
+/// The solver's intended size limit: 20 states, 3 inputs.
+#[test]
+fn twenty_states_solve_to_a_small_residual() {
+    for seed in 0..3 {
+        let [a, b, q, r] = random_problem(seed, 20, 3, 1.0);
+        let settings = RiccatiSettings {
+            residual_tolerance: 1.0,
+            ..RiccatiSettings::default()
+        };
+        let sol = solve_care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), &settings).unwrap();
+        let kappa = sol.p.norm_l2() / sol.min_eigenvalue_p;
+        assert!(
+            sol.relative_residual <= 1e-13 * kappa.max(1.0),
+            "seed {seed}: residual {:e}, kappa {kappa:e}",
+            sol.relative_residual
+        );
+        assert!(sol.closed_loop_eigenvalues.iter().all(|l| l.re < 0.0));
+        println!(
+            "n = 20, seed {seed}: residual {:.1e}, kappa(P) {kappa:.1e}, {} sign iterations, {} Newton-Kleinman steps",
+            sol.relative_residual, sol.sign_iterations, sol.newton_kleinman_steps
+        );
+    }
+}
