@@ -16,6 +16,8 @@ use clap::{Parser, Subcommand};
 
 mod design_cmd;
 mod rcp_cmd;
+mod sweep_cmd;
+mod merge_cmd;
 
 /// How the C2 link's latency and loss change the chance that a remotely
 /// piloted aircraft completes its mission.
@@ -35,6 +37,10 @@ enum Command {
     Trim(design_cmd::TrimArgs),
     /// The benchmark's LQR inner-loop design at a trim point and weights.
     Lqr(design_cmd::LqrArgs),
+    /// Monte Carlo sweep over (P_A, eps) into Parquet chunks and a manifest (resumable, shardable, bit-identical on any thread count).
+    Sweep(sweep_cmd::SweepArgs),
+    /// Combine the shards of a sweep (`rpas sweep --shard K/M`) into one.
+    Merge(merge_cmd::MergeArgs),
 }
 
 fn main() -> ExitCode {
@@ -43,6 +49,8 @@ fn main() -> ExitCode {
         Command::Rcp(args) => rcp_cmd::run(&args),
         Command::Trim(args) => design_cmd::run_trim(&args),
         Command::Lqr(args) => design_cmd::run_lqr(&args),
+        Command::Sweep(args) => sweep_cmd::run_cmd(&args),
+        Command::Merge(args) => merge_cmd::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,474 @@
+//! The parallel, resumable, shardable sweep driver.
+
+use std::path::Path;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
+use std::time::Instant;
+
+use serde::{Deserialize, Serialize};
+
+use super::design::Design;
+use super::error::SweepError;
+use super::manifest::{
+    FORMAT, MANIFEST_FILE, Manifest, SweepFingerprint, Timing, first_difference,
+};
+use super::store::{
+    CHUNKS_DIR, SampleRow, chunk_file_name, chunk_range, list_chunks, read_chunk_meta,
+    write_chunk_atomic,
+};
+use super::{RunnerFactory, SampleRunner, SampleSpec};
+
+/// One shard of a sweep: the chunks `c` with `c mod count == index`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Shard {
+    /// 0-based shard index, `< count` (the CLI's `K/M` is 1-based).
+    pub index: u32,
+    /// Number of shards `M >= 1`.
+    pub count: u32,
+}
+
+impl Default for Shard {
+    /// The whole sweep: shard 1/1.
+    fn default() -> Self {
+        Self { index: 0, count: 1 }
+    }
+}
+
+impl Shard {
+    /// Parses the CLI form `K/M` (1-based `K` in `1..=M`).
+    ///
+    /// # Errors
+    /// [`SweepError::OutOfRange`] naming `shard`.
+    pub fn parse(text: &str) -> Result<Self, SweepError> {
+        let bad = || SweepError::OutOfRange {
+            field: "shard",
+            value: text.to_string(),
+            allowed: "K/M with integers 1 <= K <= M",
+        };
+        let (k, m) = text.split_once('/').ok_or_else(bad)?;
+        let k: u32 = k.trim().parse().map_err(|_| bad())?;
+        let m: u32 = m.trim().parse().map_err(|_| bad())?;
+        if k == 0 || k > m {
+            return Err(bad());
+        }
+        Ok(Self {
+            index: k - 1,
+            count: m,
+        })
+    }
+
+    /// Whether chunk `chunk` belongs to this shard.
+    #[must_use]
+    pub fn owns(&self, chunk: u64) -> bool {
+        chunk % u64::from(self.count.max(1)) == u64::from(self.index)
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index + 1, self.count)
+    }
+}
+
+/// The settings of a sweep.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSettings {
+    /// The sample design. By default the paper's ([`Design::default`]).
+    pub design: Design,
+    /// Number of samples of the whole sweep, `>= 1`; for a grid design it
+    /// must equal `cells x replicates`. By default `1000`.
+    pub samples: u64,
+    /// The master seed `S`. By default `0`.
+    pub master_seed: u64,
+    /// Samples per chunk file, in `1..=10_000_000`. A killed sweep loses at
+    /// most the chunks in flight (one per worker). By default `1024`.
+    pub chunk_size: u64,
+    /// Worker threads, `0` for one per core. By default `0`. The rows do not
+    /// depend on it.
+    pub threads: usize,
+    /// Which shard to run. By default the whole sweep.
+    pub shard: Shard,
+}
+
+impl Default for SweepSettings {
+    fn default() -> Self {
+        Self {
+            design: Design::default(),
+            samples: 1000,
+            master_seed: 0,
+            chunk_size: 1024,
+            threads: 0,
+            shard: Shard::default(),
+        }
+    }
+}
+
+impl SweepSettings {
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// [`SweepError::OutOfRange`] naming the flag (`samples`, `chunk-size`,
+    /// `threads`, `shard`, or a design flag).
+    pub fn validate(&self) -> Result<(), SweepError> {
+        self.design.validate()?;
+        if self.samples == 0 {
+            return Err(SweepError::OutOfRange {
+                field: "samples",
+                value: "0".into(),
+                allowed: ">= 1",
+            });
+        }
+        if let Some(n) = self.design.natural_samples()
+            && n != self.samples
+        {
+            return Err(SweepError::OutOfRange {
+                field: "samples",
+                value: self.samples.to_string(),
+                allowed: "equal to cells x replicates for a grid design",
+            });
+        }
+        if !(1..=10_000_000).contains(&self.chunk_size) {
+            return Err(SweepError::OutOfRange {
+                field: "chunk-size",
+                value: self.chunk_size.to_string(),
+                allowed: "in 1..=10000000",
+            });
+        }
+        if self.threads > 4096 {
+            return Err(SweepError::OutOfRange {
+                field: "threads",
+                value: self.threads.to_string(),
+                allowed: "in 0..=4096 (0: one per core)",
+            });
+        }
+        if self.shard.count == 0 || self.shard.index >= self.shard.count {
+            return Err(SweepError::OutOfRange {
+                field: "shard",
+                value: format!("{}/{}", self.shard.index + 1, self.shard.count),
+                allowed: "K/M with 1 <= K <= M",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Receives the sweep's progress (the `rpas` binary draws a progress bar).
+/// Called from the worker threads.
+pub trait Progress: Sync {
+    /// The shard has `total` samples, of which `done` were found on disk.
+    fn start(&self, total: u64, done: u64) {
+        let _ = (total, done);
+    }
+    /// `samples` more samples are done.
+    fn advance(&self, samples: u64) {
+        let _ = samples;
+    }
+    /// The sweep ended (successfully or not).
+    fn finish(&self) {}
+}
+
+/// A [`Progress`] that ignores everything.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoProgress;
+
+impl Progress for NoProgress {}
+
+/// What a call of [`run_sweep`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepOutcome {
+    /// Samples run in this call.
+    pub samples_run: u64,
+    /// Chunk files written in this call.
+    pub chunks_written: u64,
+    /// Chunk files of this shard found on disk and kept (resume).
+    pub chunks_found: u64,
+    /// Whether every chunk of the shard is now on disk.
+    pub complete: bool,
+    /// Wall-clock time (s) of this call's sampling.
+    pub elapsed_s: f64,
+    /// The sweep's identity ([`SweepFingerprint::sweep_id`]).
+    pub sweep_id: String,
+}
+
+/// Runs (or, with `resume`, continues) the sweep `settings` into `dir`.
+///
+/// Chunks are handed to one worker per thread; each worker builds one
+/// runner with `factory` and runs its chunk's samples in index order, then
+/// writes the chunk atomically. Sample `i`'s row is a function of
+/// `(settings.design, settings.master_seed, i)` and the factory's settings
+/// only.
+///
+/// With `resume`, chunks already on disk are kept (after checking that they
+/// belong to this sweep) and only the missing ones are run; the manifest
+/// must describe the same sweep, else [`SweepError::Mismatch`] names the
+/// first setting that differs. Without `resume`, a directory that already
+/// holds a sweep is refused ([`SweepError::AlreadyExists`]).
+///
+/// # Errors
+/// Settings errors naming the flag, [`SweepError::Runner`] with the
+/// sample's index, and I/O or Parquet errors naming the file.
+pub fn run_sweep<F: RunnerFactory>(
+    dir: &Path,
+    settings: &SweepSettings,
+    factory: &F,
+    mission: &str,
+    resume: bool,
+    progress: &dyn Progress,
+) -> Result<SweepOutcome, SweepError> {
+    settings.validate()?;
+    let sampler = settings.design.sampler()?;
+    let fingerprint = SweepFingerprint {
+        mission: mission.to_string(),
+        design: settings.design.clone(),
+        samples: settings.samples,
+        master_seed: settings.master_seed,
+        chunk_size: settings.chunk_size,
+        runner: factory.describe(),
+    };
+    let sweep_id = fingerprint.sweep_id();
+    let chunks_dir = dir.join(CHUNKS_DIR);
+    std::fs::create_dir_all(&chunks_dir).map_err(SweepError::io(&chunks_dir))?;
+
+    let mut timing = Timing {
+        started_unix_s: unix_now_s(),
+        ..Timing::default()
+    };
+    match Manifest::read(dir) {
+        Ok(old) => {
+            if !resume {
+                return Err(SweepError::AlreadyExists {
+                    dir: dir.to_path_buf(),
+                });
+            }
+            check_same_sweep(dir, &old, &fingerprint, &sweep_id, settings.shard)?;
+            timing = old.timing;
+        }
+        Err(_) if dir.join(MANIFEST_FILE).exists() => {
+            // Unreadable manifest: report it rather than overwrite it.
+            Manifest::read(dir)?;
+        }
+        Err(_) => {
+            if !list_chunks(dir)?.is_empty() {
+                return Err(SweepError::AlreadyExists {
+                    dir: dir.to_path_buf(),
+                });
+            }
+        }
+    }
+    remove_stale_temporaries(&chunks_dir)?;
+
+    let n_chunks = fingerprint.chunks();
+    let shard = settings.shard;
+    let mut done = vec![false; usize::try_from(n_chunks).unwrap_or(usize::MAX).min(1 << 32)];
+    let mut found = 0u64;
+    let mut found_samples = 0u64;
+    for (chunk, path) in list_chunks(dir)? {
+        let (id, c) = read_chunk_meta(&path)?;
+        let bad = |reason: String| SweepError::BadChunk {
+            path: path.clone(),
+            reason,
+        };
+        if id != sweep_id {
+            return Err(bad(format!("belongs to sweep {id}, not {sweep_id}")));
+        }
+        if c != chunk || chunk >= n_chunks || !shard.owns(chunk) {
+            return Err(bad(format!(
+                "chunk {c} does not belong to shard {shard} of this sweep"
+            )));
+        }
+        if let Some(d) = usize::try_from(chunk).ok().and_then(|i| done.get_mut(i)) {
+            *d = true;
+        }
+        found += 1;
+        let r = chunk_range(chunk, settings.chunk_size, settings.samples);
+        found_samples += r.end - r.start;
+    }
+    let todo: Vec<u64> = (0..n_chunks)
+        .filter(|&c| {
+            shard.owns(c)
+                && !usize::try_from(c)
+                    .ok()
+                    .and_then(|i| done.get(i).copied())
+                    .unwrap_or(false)
+        })
+        .collect();
+    let shard_chunks = (0..n_chunks).filter(|&c| shard.owns(c)).count() as u64;
+    let shard_samples: u64 = (0..n_chunks)
+        .filter(|&c| shard.owns(c))
+        .map(|c| {
+            let r = chunk_range(c, settings.chunk_size, settings.samples);
+            r.end - r.start
+        })
+        .sum();
+
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(settings.threads)
+        .build()
+        .map_err(|e| SweepError::ThreadPool(e.to_string()))?;
+    let n_workers = pool.current_num_threads().max(1);
+    timing.threads = n_workers;
+    timing.sessions += 1;
+
+    let mut manifest = Manifest {
+        format: FORMAT.to_string(),
+        sweep_id: sweep_id.clone(),
+        fingerprint,
+        shard,
+        complete: todo.is_empty(),
+        chunks_done: found,
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        timing,
+    };
+    manifest.write(dir)?;
+
+    progress.start(shard_samples, found_samples);
+    let started = Instant::now();
+    let next = AtomicUsize::new(0);
+    let stop = AtomicBool::new(false);
+    let written = AtomicU64::new(0);
+    let samples_run = AtomicU64::new(0);
+    let first_error: Mutex<Option<SweepError>> = Mutex::new(None);
+    let fail = |e: SweepError| {
+        stop.store(true, Ordering::SeqCst);
+        if let Ok(mut slot) = first_error.lock()
+            && slot.is_none()
+        {
+            *slot = Some(e);
+        }
+    };
+    let chunk_capacity = usize::try_from(settings.chunk_size)
+        .unwrap_or(0)
+        .min(1 << 20);
+    pool.scope(|scope| {
+        for _ in 0..n_workers {
+            scope.spawn(|_| {
+                let mut runner = match factory.build() {
+                    Ok(r) => r,
+                    Err(source) => {
+                        return fail(SweepError::Runner {
+                            sample: None,
+                            source,
+                        });
+                    }
+                };
+                let mut rows: Vec<SampleRow> = Vec::with_capacity(chunk_capacity);
+                while !stop.load(Ordering::SeqCst) {
+                    let k = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(&chunk) = todo.get(k) else { break };
+                    rows.clear();
+                    for index in chunk_range(chunk, settings.chunk_size, settings.samples) {
+                        let (p_a, eps_s) = sampler.draw(settings.master_seed, index);
+                        let spec = SampleSpec {
+                            index,
+                            p_a,
+                            eps_s,
+                            master_seed: settings.master_seed,
+                        };
+                        match runner.run(&spec) {
+                            Ok(result) => rows.push(SampleRow { spec, result }),
+                            Err(source) => {
+                                return fail(SweepError::Runner {
+                                    sample: Some(index),
+                                    source,
+                                });
+                            }
+                        }
+                        progress.advance(1);
+                        if stop.load(Ordering::Relaxed) {
+                            return;
+                        }
+                    }
+                    let path = chunks_dir.join(chunk_file_name(chunk));
+                    if let Err(e) = write_chunk_atomic(&path, &rows, &sweep_id, chunk) {
+                        return fail(e);
+                    }
+                    written.fetch_add(1, Ordering::SeqCst);
+                    samples_run.fetch_add(rows.len() as u64, Ordering::SeqCst);
+                }
+            });
+        }
+    });
+    progress.finish();
+    let elapsed_s = started.elapsed().as_secs_f64();
+    let written = written.load(Ordering::SeqCst);
+    let samples_run = samples_run.load(Ordering::SeqCst);
+    manifest.chunks_done = found + written;
+    manifest.complete = manifest.chunks_done == shard_chunks;
+    manifest.timing.elapsed_s += elapsed_s;
+    manifest.timing.samples_run += samples_run;
+    #[allow(clippy::cast_precision_loss)]
+    if manifest.timing.elapsed_s > 0.0 {
+        manifest.timing.samples_per_s =
+            manifest.timing.samples_run as f64 / manifest.timing.elapsed_s;
+    }
+    manifest.write(dir)?;
+    if let Some(e) = first_error.into_inner().ok().flatten() {
+        return Err(e);
+    }
+    Ok(SweepOutcome {
+        samples_run,
+        chunks_written: written,
+        chunks_found: found,
+        complete: manifest.complete,
+        elapsed_s,
+        sweep_id,
+    })
+}
+
+fn check_same_sweep(
+    dir: &Path,
+    old: &Manifest,
+    fingerprint: &SweepFingerprint,
+    sweep_id: &str,
+    shard: Shard,
+) -> Result<(), SweepError> {
+    let path = dir.join(MANIFEST_FILE);
+    if old.sweep_id != sweep_id {
+        let found = serde_json::to_value(&old.fingerprint).unwrap_or_default();
+        let expected = serde_json::to_value(fingerprint).unwrap_or_default();
+        let (field, found, expected) =
+            first_difference(&found, &expected, "").unwrap_or_else(|| {
+                (
+                    "sweep_id".into(),
+                    old.sweep_id.clone(),
+                    sweep_id.to_string(),
+                )
+            });
+        return Err(SweepError::Mismatch {
+            path,
+            field,
+            found,
+            expected,
+        });
+    }
+    if old.shard != shard {
+        return Err(SweepError::Mismatch {
+            path,
+            field: "shard".into(),
+            found: old.shard.to_string(),
+            expected: shard.to_string(),
+        });
+    }
+    Ok(())
+}
+
+/// Deletes the hidden temporary files a killed sweep left behind.
+fn remove_stale_temporaries(chunks_dir: &Path) -> Result<(), SweepError> {
+    let entries = std::fs::read_dir(chunks_dir).map_err(SweepError::io(chunks_dir))?;
+    for entry in entries {
+        let entry = entry.map_err(SweepError::io(chunks_dir))?;
+        let name = entry.file_name();
+        let name = name.to_string_lossy();
+        if name.starts_with('.') && name.ends_with(".tmp") {
+            std::fs::remove_file(entry.path()).map_err(SweepError::io(entry.path()))?;
+        }
+    }
+    Ok(())
+}
+
+fn unix_now_s() -> f64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs_f64())
+        .unwrap_or(0.0)
+}

@@ -1,0 +1,129 @@
+//! Errors of the sweep driver, the store and merge.
+
+use std::path::PathBuf;
+
+/// An error of a sweep, a resume, a merge or of reading a sweep's files.
+#[non_exhaustive]
+#[derive(Debug, thiserror::Error)]
+pub enum SweepError {
+    /// A setting is outside its allowed range.
+    #[error("{field} = {value} is out of range: must be {allowed}")]
+    OutOfRange {
+        /// The setting (as the CLI flag names it, without `--`).
+        field: &'static str,
+        /// The offending value, as text.
+        value: String,
+        /// The allowed range.
+        allowed: &'static str,
+    },
+    /// The output directory already holds a sweep and `resume` was not asked.
+    #[error(
+        "{} already holds a sweep (pass --resume to continue it, or choose another --out)",
+        dir.display()
+    )]
+    AlreadyExists {
+        /// The directory.
+        dir: PathBuf,
+    },
+    /// A resume or merge met a sweep with different settings.
+    #[error(
+        "{} belongs to a different sweep: {field} differs (found {found}, expected {expected})",
+        path.display()
+    )]
+    Mismatch {
+        /// The manifest or chunk that does not match.
+        path: PathBuf,
+        /// The first setting that differs (a JSON path such as `design.pa_min`).
+        field: String,
+        /// Its value there.
+        found: String,
+        /// Its value in the sweep being resumed or merged.
+        expected: String,
+    },
+    /// A shard is missing from a merge.
+    #[error("shard {shard}/{count} is missing from the merge")]
+    MissingShard {
+        /// The shard, 1-based as on the command line.
+        shard: u32,
+        /// The number of shards.
+        count: u32,
+    },
+    /// A shard appears twice in a merge.
+    #[error("shard {shard}/{count} is given twice (also in {})", other.display())]
+    DuplicateShard {
+        /// The shard, 1-based as on the command line.
+        shard: u32,
+        /// The number of shards.
+        count: u32,
+        /// The other directory holding it.
+        other: PathBuf,
+    },
+    /// A chunk of a sweep or shard is missing.
+    #[error("{} is incomplete: chunk {chunk} is missing", dir.display())]
+    MissingChunk {
+        /// The sweep or shard directory.
+        dir: PathBuf,
+        /// The chunk index.
+        chunk: u64,
+    },
+    /// A chunk file does not hold what its name and the manifest say.
+    #[error("{}: {reason}", path.display())]
+    BadChunk {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A runner could not be built or could not fly a sample.
+    #[error("runner failed{}: {source}", sample.map(|i| format!(" on sample {i}")).unwrap_or_default())]
+    Runner {
+        /// The sample's index, if the failure was on a sample.
+        sample: Option<u64>,
+        /// The runner's error.
+        source: super::RunnerError,
+    },
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file or directory.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+    },
+    /// A Parquet or Arrow error.
+    #[error("{}: {message}", path.display())]
+    Parquet {
+        /// The file.
+        path: PathBuf,
+        /// The error's message.
+        message: String,
+    },
+    /// A manifest could not be parsed or written.
+    #[error("{}: {source}", path.display())]
+    Json {
+        /// The file.
+        path: PathBuf,
+        /// The JSON error.
+        source: serde_json::Error,
+    },
+    /// The thread pool could not be built.
+    #[error("threads: {0}")]
+    ThreadPool(String),
+}
+
+impl SweepError {
+    pub(crate) fn io(path: impl Into<PathBuf>) -> impl FnOnce(std::io::Error) -> Self {
+        let path = path.into();
+        move |source| Self::Io { path, source }
+    }
+
+    pub(crate) fn parquet<E: std::fmt::Display>(
+        path: impl Into<PathBuf>,
+    ) -> impl FnOnce(E) -> Self {
+        let path = path.into();
+        move |e| Self::Parquet {
+            path,
+            message: e.to_string(),
+        }
+    }
+}
