@@ -7,4 +7,7 @@
 #![deny(missing_docs)]
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
+pub mod integrate;
+pub mod mission;
+pub mod sim;
 pub mod sweep;

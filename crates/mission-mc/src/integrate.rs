@@ -1,0 +1,377 @@
+//! Allocation-free one-step integrators on fixed-size arrays: classic RK4
+//! and Dormand-Prince 5(4) with its error estimate and dense output.
+//!
+//! The step functions take the right-hand side as a closure
+//! `f(t, y, dy)` writing the derivative in place, and return the new state
+//! together with a [`Segment`]: a polynomial that interpolates the step
+//! (Hairer's quartic `contd5` dense output for Dormand-Prince, a cubic
+//! Hermite for RK4) and can be evaluated anywhere inside it. The simulator
+//! stores segments to read delayed states and to locate events exactly.
+//!
+//! Stepping, step-size control and event handling live in the simulator
+//! (`crate::sim`); this module only knows single steps.
+
+/// Which integrator a simulation uses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Method {
+    /// Classic fourth-order Runge-Kutta with a fixed step `h_s` (s), clipped
+    /// to land on every event.
+    Rk4 {
+        /// Step, s.
+        h_s: f64,
+    },
+    /// Adaptive Dormand-Prince 5(4) (local extrapolation, FSAL) with the
+    /// error norm `sqrt(mean((err_i / (atol + rtol max(|y0_i|, |y1_i|)))^2))`
+    /// over the aircraft and controller states.
+    Dopri5 {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance.
+        atol: f64,
+        /// Largest step, s.
+        h_max_s: f64,
+    },
+}
+
+impl Default for Method {
+    /// Dormand-Prince with `rtol = 1e-8`, `atol = 1e-8`, `h_max_s = 0.5`.
+    fn default() -> Self {
+        Self::Dopri5 {
+            rtol: 1e-8,
+            atol: 1e-8,
+            h_max_s: 0.5,
+        }
+    }
+}
+
+/// The dense output of one step on `[t0_s, t0_s + h_s]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Segment<const N: usize> {
+    /// Start of the step, s.
+    pub t0_s: f64,
+    /// Length of the step, s.
+    pub h_s: f64,
+    /// Coefficients: `y(t0 + theta h) = r0 + theta (r1 + (1 - theta) (r2 +
+    /// theta (r3 + (1 - theta) r4)))`.
+    pub r: [[f64; N]; 5],
+}
+
+impl<const N: usize> Segment<N> {
+    /// A constant segment (`y = y0`) of length `h_s` from `t0_s`.
+    #[must_use]
+    pub fn constant(t0_s: f64, h_s: f64, y0: &[f64; N]) -> Self {
+        let mut r = [[0.0; N]; 5];
+        r[0] = *y0;
+        Self { t0_s, h_s, r }
+    }
+
+    /// End of the step, s.
+    #[must_use]
+    pub fn t1_s(&self) -> f64 {
+        self.t0_s + self.h_s
+    }
+
+    /// Component `i` at time `t_s` (extrapolates outside the step).
+    #[inline]
+    #[must_use]
+    pub fn component(&self, i: usize, t_s: f64) -> f64 {
+        let th = if self.h_s > 0.0 {
+            (t_s - self.t0_s) / self.h_s
+        } else {
+            0.0
+        };
+        let th1 = 1.0 - th;
+        let r = &self.r;
+        r[0][i] + th * (r[1][i] + th1 * (r[2][i] + th * (r[3][i] + th1 * r[4][i])))
+    }
+
+    /// The components `range` at time `t_s` into `out`.
+    #[inline]
+    pub fn eval_into(&self, t_s: f64, out: &mut [f64], first: usize) {
+        let th = if self.h_s > 0.0 {
+            (t_s - self.t0_s) / self.h_s
+        } else {
+            0.0
+        };
+        let th1 = 1.0 - th;
+        let r = &self.r;
+        for (k, o) in out.iter_mut().enumerate() {
+            let i = first + k;
+            *o = r[0][i] + th * (r[1][i] + th1 * (r[2][i] + th * (r[3][i] + th1 * r[4][i])));
+        }
+    }
+}
+
+/// The result of one step.
+#[derive(Debug, Clone, Copy)]
+pub struct Step<const N: usize> {
+    /// The state at the end of the step.
+    pub y1: [f64; N],
+    /// The derivative at the end of the step (FSAL for Dormand-Prince).
+    pub f1: [f64; N],
+    /// The error norm (Dormand-Prince; 0 for RK4).
+    pub err: f64,
+    /// The dense output of the step.
+    pub segment: Segment<N>,
+}
+
+#[inline]
+fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
+    let mut out = *y;
+    for (i, o) in out.iter_mut().enumerate() {
+        let mut s = 0.0;
+        for (c, k) in terms {
+            s += c * k[i];
+        }
+        *o += h * s;
+    }
+    out
+}
+
+/// One classic RK4 step of length `h` from `(t, y)` with `f0 = f(t, y)`.
+/// The dense output is the cubic Hermite interpolant of the end values and
+/// derivatives.
+pub fn rk4_step<const N: usize, F>(
+    f: &mut F,
+    t: f64,
+    y: &[f64; N],
+    f0: &[f64; N],
+    h: f64,
+) -> Step<N>
+where
+    F: FnMut(f64, &[f64; N], &mut [f64; N]),
+{
+    let mut k2 = [0.0; N];
+    let mut k3 = [0.0; N];
+    let mut k4 = [0.0; N];
+    let y2 = axpy(y, h, &[(0.5, f0)]);
+    f(t + 0.5 * h, &y2, &mut k2);
+    let y3 = axpy(y, h, &[(0.5, &k2)]);
+    f(t + 0.5 * h, &y3, &mut k3);
+    let y4 = axpy(y, h, &[(1.0, &k3)]);
+    f(t + h, &y4, &mut k4);
+    let y1 = axpy(
+        y,
+        h,
+        &[
+            (1.0 / 6.0, f0),
+            (1.0 / 3.0, &k2),
+            (1.0 / 3.0, &k3),
+            (1.0 / 6.0, &k4),
+        ],
+    );
+    let mut f1 = [0.0; N];
+    f(t + h, &y1, &mut f1);
+    Step {
+        y1,
+        f1,
+        err: 0.0,
+        segment: hermite(t, h, y, f0, &y1, &f1),
+    }
+}
+
+/// The cubic Hermite segment through `(y0, f0)` and `(y1, f1)`, written in
+/// the [`Segment`] form (`r4 = 0`).
+#[must_use]
+pub fn hermite<const N: usize>(
+    t0: f64,
+    h: f64,
+    y0: &[f64; N],
+    f0: &[f64; N],
+    y1: &[f64; N],
+    f1: &[f64; N],
+) -> Segment<N> {
+    let mut r = [[0.0; N]; 5];
+    for i in 0..N {
+        let d = y1[i] - y0[i];
+        r[0][i] = y0[i];
+        r[1][i] = d;
+        r[2][i] = h * f0[i] - d;
+        r[3][i] = d - h * f1[i] - r[2][i];
+    }
+    Segment {
+        t0_s: t0,
+        h_s: h,
+        r,
+    }
+}
+
+// Dormand-Prince 5(4) coefficients (Hairer, Norsett & Wanner, DOPRI5).
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// One Dormand-Prince 5(4) step of length `h` from `(t, y)` with
+/// `f0 = f(t, y)`. The error norm is taken over the components
+/// `0..n_err` with tolerances `rtol`, `atol`.
+#[allow(
+    clippy::too_many_arguments,
+    reason = "one step of a hot loop, all scalars"
+)]
+pub fn dopri5_step<const N: usize, F>(
+    f: &mut F,
+    t: f64,
+    y: &[f64; N],
+    f0: &[f64; N],
+    h: f64,
+    rtol: f64,
+    atol: f64,
+    n_err: usize,
+) -> Step<N>
+where
+    F: FnMut(f64, &[f64; N], &mut [f64; N]),
+{
+    let k1 = f0;
+    let mut k2 = [0.0; N];
+    let mut k3 = [0.0; N];
+    let mut k4 = [0.0; N];
+    let mut k5 = [0.0; N];
+    let mut k6 = [0.0; N];
+    let mut k7 = [0.0; N];
+    f(t + C2 * h, &axpy(y, h, &[(A21, k1)]), &mut k2);
+    f(t + C3 * h, &axpy(y, h, &[(A31, k1), (A32, &k2)]), &mut k3);
+    f(
+        t + C4 * h,
+        &axpy(y, h, &[(A41, k1), (A42, &k2), (A43, &k3)]),
+        &mut k4,
+    );
+    f(
+        t + C5 * h,
+        &axpy(y, h, &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
+        &mut k5,
+    );
+    f(
+        t + h,
+        &axpy(
+            y,
+            h,
+            &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
+        ),
+        &mut k6,
+    );
+    let y1 = axpy(
+        y,
+        h,
+        &[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
+    );
+    f(t + h, &y1, &mut k7);
+    let mut sum = 0.0;
+    let n = n_err.min(N);
+    for i in 0..n {
+        let e = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+        let sc = atol + rtol * y[i].abs().max(y1[i].abs());
+        sum += (e / sc) * (e / sc);
+    }
+    #[allow(clippy::cast_precision_loss, reason = "n <= N, a small array length")]
+    let err = if n == 0 { 0.0 } else { (sum / n as f64).sqrt() };
+    let mut r = [[0.0; N]; 5];
+    for i in 0..N {
+        let d = y1[i] - y[i];
+        let bspl = h * k1[i] - d;
+        r[0][i] = y[i];
+        r[1][i] = d;
+        r[2][i] = bspl;
+        r[3][i] = d - h * k7[i] - bspl;
+        r[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+    }
+    Step {
+        y1,
+        f1: k7,
+        err: if err.is_nan() { f64::INFINITY } else { err },
+        segment: Segment { t0_s: t, h_s: h, r },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// y' = [y1, -y0]: a rotation, y = (sin t, cos t).
+    fn osc(_t: f64, y: &[f64; 2], dy: &mut [f64; 2]) {
+        dy[0] = y[1];
+        dy[1] = -y[0];
+    }
+
+    #[test]
+    fn rk4_is_fourth_order() {
+        let run = |h: f64, n: usize| {
+            let mut y = [0.0, 1.0];
+            let mut t = 0.0;
+            let mut f = osc;
+            for _ in 0..n {
+                let mut f0 = [0.0; 2];
+                osc(t, &y, &mut f0);
+                y = rk4_step(&mut f, t, &y, &f0, h).y1;
+                t += h;
+            }
+            (y[0] - 1f64.sin()).abs()
+        };
+        let e1 = run(0.1, 10);
+        let e2 = run(0.05, 20);
+        let ratio = e1 / e2;
+        assert!((12.0..20.0).contains(&ratio), "ratio {ratio}");
+    }
+
+    #[test]
+    fn dopri5_dense_output_is_accurate_inside_the_step() {
+        let y = [0.0, 1.0];
+        let mut f0 = [0.0; 2];
+        osc(0.0, &y, &mut f0);
+        let mut f = osc;
+        let s = dopri5_step(&mut f, 0.0, &y, &f0, 0.2, 1e-6, 1e-6, 2);
+        assert!((s.y1[0] - 0.2f64.sin()).abs() < 1e-8);
+        for k in 0..=10 {
+            let t = 0.02 * f64::from(k);
+            assert!((s.segment.component(0, t) - t.sin()).abs() < 1e-7, "t {t}");
+            assert!((s.segment.component(1, t) - t.cos()).abs() < 1e-7, "t {t}");
+        }
+        assert!(s.err > 0.0 && s.err < 1.0);
+    }
+
+    #[test]
+    fn hermite_matches_end_values_and_cubics() {
+        // y = t^3 is represented exactly by a cubic Hermite.
+        let y0 = [1.0];
+        let f0 = [3.0];
+        let y1 = [8.0];
+        let f1 = [12.0];
+        let s = hermite(1.0, 1.0, &y0, &f0, &y1, &f1);
+        for k in 0..=4 {
+            let t = 1.0 + 0.25 * f64::from(k);
+            assert!((s.component(0, t) - t * t * t).abs() < 1e-12);
+        }
+    }
+}

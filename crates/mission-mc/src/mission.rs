@@ -1,0 +1,625 @@
+//! Missions: initial state, waypoints, capture range, time limit, model,
+//! controller and airspace, from TOML files or built-in presets.
+//!
+//! # Mission file
+//! ```toml
+//! name = "my-mission"
+//! description = "two waypoints"
+//! time_limit_s = 150.0          # required
+//! capture_range_ft = 250.0      # default 250
+//! aero = "morelli"              # "morelli" (default) or "stevens"
+//! gains = "aerobench"           # "aerobench" (default) or "aerobench-matlab"
+//! autonomy = "remote-pilot"     # default configuration of the mission
+//! lost_link = "zero-commands"
+//! arrival = "paper"
+//!
+//! [initial]
+//! vt_ftps = 540.0
+//! alpha_deg = 2.1215
+//! alt_ft = 3800.0
+//! heading_rad = 0.0             # or heading_deg
+//! power = 9.0
+//! # optional, default 0: beta_deg, phi_deg, theta_deg,
+//! # p_radps, q_radps, r_radps, north_ft, east_ft
+//!
+//! [[waypoints]]
+//! east_ft = 2000.0
+//! north_ft = 6000.0
+//! alt_ft = 4000.0
+//!
+//! [airspace]                    # optional: leaving it ends the run
+//! east_ft = [-12000.0, 4000.0]
+//! north_ft = [-1000.0, 21000.0]
+//! alt_ft = [1000.0, 10000.0]
+//! ```
+//! Unknown keys are errors; every error names its TOML key.
+
+use std::f64::consts::PI;
+
+use f16_control::{LowLevelController, LqrGains, Waypoint, WaypointAutopilotSettings};
+use f16_dynamics::{AeroModel, Envelope, StateVector};
+use serde::Deserialize;
+
+use crate::sim::{ArrivalRule, Autonomy, LostLinkPolicy, SimSettings};
+
+/// Rectangular airspace bounds; leaving them ends the run as a failure.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Airspace {
+    /// East range `[min, max]`, ft.
+    pub east_ft: [f64; 2],
+    /// North range `[min, max]`, ft.
+    pub north_ft: [f64; 2],
+    /// Altitude range `[min, max]`, ft.
+    pub alt_ft: [f64; 2],
+}
+
+/// A waypoint mission.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mission {
+    /// Short name (a preset's name).
+    pub name: String,
+    /// One line on what it is.
+    pub description: String,
+    /// The 13-state initial condition.
+    pub initial_state: StateVector,
+    /// Waypoints, flown in order.
+    pub waypoints: Vec<Waypoint>,
+    /// Capture slant range, ft (strictly less captures). Default 250.
+    pub capture_range_ft: f64,
+    /// Time limit, s.
+    pub time_limit_s: f64,
+    /// Aerodynamic model. Default Morelli (the benchmark's simulation).
+    pub aero: AeroModel,
+    /// The inner loop (gains, equilibrium, limits).
+    pub controller: LowLevelController,
+    /// The waypoint autopilot's gains (the benchmark's).
+    pub autopilot: WaypointAutopilotSettings,
+    /// Optional airspace bounds.
+    pub airspace: Option<Airspace>,
+    /// The model envelope (leaving it ends the run).
+    pub envelope: Envelope,
+    /// The mission's default configuration: autonomy split.
+    pub autonomy: Autonomy,
+    /// The mission's default lost-link policy.
+    pub lost_link: LostLinkPolicy,
+    /// The mission's default arrival rule.
+    pub arrival: ArrivalRule,
+}
+
+/// Bad mission file or preset name.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MissionError {
+    /// The file is not valid TOML, has an unknown key, a missing key or a
+    /// value of the wrong type (the message names the key).
+    #[error("mission file: {0}")]
+    Parse(String),
+    /// A value is out of range.
+    #[error("mission file: `{key}` must be {allowed}, got {value}")]
+    OutOfRange {
+        /// The TOML key.
+        key: String,
+        /// The value given.
+        value: f64,
+        /// The allowed range.
+        allowed: &'static str,
+    },
+    /// A string value is not one of the allowed names.
+    #[error("mission file: `{key}` must be one of {allowed}, got {value:?}")]
+    UnknownName {
+        /// The TOML key.
+        key: &'static str,
+        /// The value given.
+        value: String,
+        /// The allowed names.
+        allowed: &'static str,
+    },
+    /// No waypoints.
+    #[error("mission file: `waypoints` must hold at least one waypoint")]
+    NoWaypoints,
+    /// Unknown preset.
+    #[error("unknown mission preset {0:?}; `rpas missions` lists them")]
+    UnknownPreset(String),
+    /// The file could not be read.
+    #[error("cannot read mission file {path}: {message}")]
+    Io {
+        /// The path.
+        path: String,
+        /// The OS error.
+        message: String,
+    },
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileInitial {
+    vt_ftps: f64,
+    alpha_deg: f64,
+    alt_ft: f64,
+    #[serde(default)]
+    heading_rad: Option<f64>,
+    #[serde(default)]
+    heading_deg: Option<f64>,
+    power: f64,
+    #[serde(default)]
+    beta_deg: f64,
+    #[serde(default)]
+    phi_deg: f64,
+    #[serde(default)]
+    theta_deg: Option<f64>,
+    #[serde(default)]
+    p_radps: f64,
+    #[serde(default)]
+    q_radps: f64,
+    #[serde(default)]
+    r_radps: f64,
+    #[serde(default)]
+    north_ft: f64,
+    #[serde(default)]
+    east_ft: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileWaypoint {
+    east_ft: f64,
+    north_ft: f64,
+    alt_ft: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileAirspace {
+    east_ft: [f64; 2],
+    north_ft: [f64; 2],
+    alt_ft: [f64; 2],
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileMission {
+    #[serde(default)]
+    name: Option<String>,
+    #[serde(default)]
+    description: Option<String>,
+    time_limit_s: f64,
+    #[serde(default)]
+    capture_range_ft: Option<f64>,
+    #[serde(default)]
+    aero: Option<String>,
+    #[serde(default)]
+    gains: Option<String>,
+    #[serde(default)]
+    autonomy: Option<String>,
+    #[serde(default)]
+    lost_link: Option<String>,
+    #[serde(default)]
+    arrival: Option<String>,
+    initial: FileInitial,
+    waypoints: Vec<FileWaypoint>,
+    #[serde(default)]
+    airspace: Option<FileAirspace>,
+}
+
+fn range(
+    key: impl Into<String>,
+    v: f64,
+    lo: f64,
+    hi: f64,
+    allowed: &'static str,
+) -> Result<f64, MissionError> {
+    if v.is_finite() && (lo..=hi).contains(&v) {
+        Ok(v)
+    } else {
+        Err(MissionError::OutOfRange {
+            key: key.into(),
+            value: v,
+            allowed,
+        })
+    }
+}
+
+/// Parses an autonomy name (`remote-pilot`, `remote-autopilot`, `onboard`).
+///
+/// # Errors
+/// [`MissionError::UnknownName`] naming `key`.
+pub fn parse_autonomy(key: &'static str, s: &str) -> Result<Autonomy, MissionError> {
+    match s {
+        "remote-pilot" => Ok(Autonomy::RemotePilot),
+        "remote-autopilot" => Ok(Autonomy::RemoteAutopilot),
+        "onboard" => Ok(Autonomy::Onboard),
+        _ => Err(MissionError::UnknownName {
+            key,
+            value: s.to_owned(),
+            allowed: "remote-pilot, remote-autopilot, onboard",
+        }),
+    }
+}
+
+/// Parses a lost-link policy name (`zero-commands`, `hold-last`,
+/// `level-hold`).
+///
+/// # Errors
+/// [`MissionError::UnknownName`] naming `key`.
+pub fn parse_lost_link(key: &'static str, s: &str) -> Result<LostLinkPolicy, MissionError> {
+    match s {
+        "zero-commands" => Ok(LostLinkPolicy::ZeroCommands),
+        "hold-last" => Ok(LostLinkPolicy::HoldLast),
+        "level-hold" => Ok(LostLinkPolicy::LevelHold),
+        _ => Err(MissionError::UnknownName {
+            key,
+            value: s.to_owned(),
+            allowed: "zero-commands, hold-last, level-hold",
+        }),
+    }
+}
+
+/// Parses an arrival rule name (`paper`, `packet`).
+///
+/// # Errors
+/// [`MissionError::UnknownName`] naming `key`.
+pub fn parse_arrival(key: &'static str, s: &str) -> Result<ArrivalRule, MissionError> {
+    match s {
+        "paper" => Ok(ArrivalRule::Paper),
+        "packet" => Ok(ArrivalRule::Packet),
+        _ => Err(MissionError::UnknownName {
+            key,
+            value: s.to_owned(),
+            allowed: "paper, packet",
+        }),
+    }
+}
+
+/// The names of the built-in presets.
+pub const PRESETS: [&str; 3] = ["aerobench-waypoint", "paper-s1", "paper-s2"];
+
+/// The paper's initial condition at the origin: 540 ft/s, alpha = theta =
+/// 2.1215 deg, 3800 ft, power 9, heading `psi_rad`.
+fn paper_initial(psi_rad: f64) -> StateVector {
+    let alpha = 2.1215_f64 * (PI / 180.0);
+    [
+        540.0, alpha, 0.0, 0.0, 0.0, psi_rad, 0.0, 0.0, 0.0, 0.0, 0.0, 3800.0, 9.0,
+    ]
+}
+
+impl Mission {
+    fn base(
+        name: &str,
+        description: &str,
+        psi: f64,
+        waypoints: &[(f64, f64, f64)],
+        time_limit_s: f64,
+    ) -> Self {
+        Self {
+            name: name.to_owned(),
+            description: description.to_owned(),
+            initial_state: paper_initial(psi),
+            waypoints: waypoints
+                .iter()
+                .map(|&(e, n, a)| Waypoint::new(e, n, a))
+                .collect(),
+            capture_range_ft: 250.0,
+            time_limit_s,
+            aero: AeroModel::Morelli,
+            controller: LowLevelController::default(),
+            autopilot: WaypointAutopilotSettings::default(),
+            airspace: None,
+            envelope: Envelope::default(),
+            autonomy: Autonomy::RemotePilot,
+            lost_link: LostLinkPolicy::ZeroCommands,
+            arrival: ArrivalRule::Paper,
+        }
+    }
+
+    /// The benchmark's canonical waypoint mission (AeroBench
+    /// `run_waypoint.py`): vt 540 ft/s, alpha 2.1215 deg (theta 0), 3800 ft,
+    /// heading pi/8, power 9; four waypoints; Morelli aerodynamics; the
+    /// benchmark's gains; time limit 70 s. Default configuration: on board.
+    #[must_use]
+    pub fn aerobench_waypoint() -> Self {
+        let mut m = Self::base(
+            "aerobench-waypoint",
+            "AeroBench canonical waypoint mission (4 waypoints, 70 s)",
+            PI / 8.0,
+            &[
+                (1000.0, 3000.0, 4000.0),
+                (3000.0, 8000.0, 3900.0),
+                (-1000.0, 18000.0, 3750.0),
+                (500.0, 28000.0, 4000.0),
+            ],
+            70.0,
+        );
+        m.autonomy = Autonomy::Onboard;
+        m
+    }
+
+    /// The paper's scenario 1 (the hard case), reconstructed: heading 0,
+    /// four waypoints with a minimum-radius turn; time limit 150 s; the
+    /// paper's configuration (remote pilot, zero commands, paper rule).
+    #[must_use]
+    pub fn paper_s1() -> Self {
+        Self::base(
+            "paper-s1",
+            "Paper scenario 1, reconstructed (hard: 4 waypoints, minimum-radius turn)",
+            0.0,
+            &[
+                (2000.0, 6000.0, 4000.0),
+                (3000.0, 14000.0, 4300.0),
+                (-4000.0, 19000.0, 4500.0),
+                (-10000.0, 8000.0, 4200.0),
+            ],
+            150.0,
+        )
+    }
+
+    /// The paper's scenario 2 (the simple case), reconstructed: heading
+    /// pi/8, three waypoints; time limit 150 s; the paper's configuration.
+    #[must_use]
+    pub fn paper_s2() -> Self {
+        Self::base(
+            "paper-s2",
+            "Paper scenario 2, reconstructed (simple: 3 waypoints)",
+            PI / 8.0,
+            &[
+                (2000.0, 6000.0, 4000.0),
+                (1000.0, 13000.0, 4100.0),
+                (-1000.0, 20000.0, 4100.0),
+            ],
+            150.0,
+        )
+    }
+
+    /// A built-in preset by name (see [`PRESETS`]).
+    ///
+    /// # Errors
+    /// [`MissionError::UnknownPreset`].
+    pub fn preset(name: &str) -> Result<Self, MissionError> {
+        match name {
+            "aerobench-waypoint" => Ok(Self::aerobench_waypoint()),
+            "paper-s1" => Ok(Self::paper_s1()),
+            "paper-s2" => Ok(Self::paper_s2()),
+            _ => Err(MissionError::UnknownPreset(name.to_owned())),
+        }
+    }
+
+    /// A preset name or a path to a TOML file.
+    ///
+    /// # Errors
+    /// As [`Mission::preset`] or [`Mission::from_toml`], or
+    /// [`MissionError::Io`].
+    pub fn load(name_or_path: &str) -> Result<Self, MissionError> {
+        if PRESETS.contains(&name_or_path) {
+            return Self::preset(name_or_path);
+        }
+        if std::path::Path::new(name_or_path).exists() || name_or_path.ends_with(".toml") {
+            let text = std::fs::read_to_string(name_or_path).map_err(|e| MissionError::Io {
+                path: name_or_path.to_owned(),
+                message: e.to_string(),
+            })?;
+            return Self::from_toml(&text);
+        }
+        Self::preset(name_or_path)
+    }
+
+    /// The simulator settings of this mission's default configuration.
+    #[must_use]
+    pub fn default_settings(&self) -> SimSettings {
+        SimSettings {
+            autonomy: self.autonomy,
+            lost_link: self.lost_link,
+            arrival: self.arrival,
+            ..SimSettings::default()
+        }
+    }
+
+    /// Parses a mission file (see the [module docs](self)).
+    ///
+    /// # Errors
+    /// [`MissionError`] naming the TOML key.
+    pub fn from_toml(text: &str) -> Result<Self, MissionError> {
+        let f: FileMission =
+            toml::from_str(text).map_err(|e| MissionError::Parse(e.to_string()))?;
+        let d2r = PI / 180.0;
+        let i = &f.initial;
+        let heading = match (i.heading_rad, i.heading_deg) {
+            (Some(_), Some(_)) => {
+                return Err(MissionError::Parse(
+                    "`initial.heading_rad` and `initial.heading_deg` are exclusive".into(),
+                ));
+            }
+            (Some(r), None) => range("initial.heading_rad", r, -10.0, 10.0, "in [-10, 10] rad")?,
+            (None, Some(d)) => {
+                range(
+                    "initial.heading_deg",
+                    d,
+                    -720.0,
+                    720.0,
+                    "in [-720, 720] deg",
+                )? * d2r
+            }
+            (None, None) => 0.0,
+        };
+        let alpha = range(
+            "initial.alpha_deg",
+            i.alpha_deg,
+            -10.0,
+            45.0,
+            "in [-10, 45] deg",
+        )? * d2r;
+        let theta = match i.theta_deg {
+            Some(t) => range("initial.theta_deg", t, -90.0, 90.0, "in [-90, 90] deg")? * d2r,
+            None => 0.0,
+        };
+        let x = [
+            range(
+                "initial.vt_ftps",
+                i.vt_ftps,
+                300.0,
+                2500.0,
+                "in [300, 2500] ft/s",
+            )?,
+            alpha,
+            range(
+                "initial.beta_deg",
+                i.beta_deg,
+                -30.0,
+                30.0,
+                "in [-30, 30] deg",
+            )? * d2r,
+            range(
+                "initial.phi_deg",
+                i.phi_deg,
+                -180.0,
+                180.0,
+                "in [-180, 180] deg",
+            )? * d2r,
+            theta,
+            heading,
+            range(
+                "initial.p_radps",
+                i.p_radps,
+                -10.0,
+                10.0,
+                "in [-10, 10] rad/s",
+            )?,
+            range(
+                "initial.q_radps",
+                i.q_radps,
+                -10.0,
+                10.0,
+                "in [-10, 10] rad/s",
+            )?,
+            range(
+                "initial.r_radps",
+                i.r_radps,
+                -10.0,
+                10.0,
+                "in [-10, 10] rad/s",
+            )?,
+            range(
+                "initial.north_ft",
+                i.north_ft,
+                -1e6,
+                1e6,
+                "in [-1e6, 1e6] ft",
+            )?,
+            range("initial.east_ft", i.east_ft, -1e6, 1e6, "in [-1e6, 1e6] ft")?,
+            range(
+                "initial.alt_ft",
+                i.alt_ft,
+                0.0,
+                50_000.0,
+                "in [0, 50000] ft",
+            )?,
+            range("initial.power", i.power, 0.0, 100.0, "in [0, 100] percent")?,
+        ];
+        if f.waypoints.is_empty() {
+            return Err(MissionError::NoWaypoints);
+        }
+        let mut waypoints = Vec::with_capacity(f.waypoints.len());
+        for (k, w) in f.waypoints.iter().enumerate() {
+            waypoints.push(Waypoint::new(
+                range(
+                    format!("waypoints[{k}].east_ft"),
+                    w.east_ft,
+                    -1e6,
+                    1e6,
+                    "in [-1e6, 1e6] ft",
+                )?,
+                range(
+                    format!("waypoints[{k}].north_ft"),
+                    w.north_ft,
+                    -1e6,
+                    1e6,
+                    "in [-1e6, 1e6] ft",
+                )?,
+                range(
+                    format!("waypoints[{k}].alt_ft"),
+                    w.alt_ft,
+                    0.0,
+                    50_000.0,
+                    "in [0, 50000] ft",
+                )?,
+            ));
+        }
+        let aero = match f.aero.as_deref() {
+            None | Some("morelli") => AeroModel::Morelli,
+            Some("stevens") => AeroModel::Stevens,
+            Some(s) => {
+                return Err(MissionError::UnknownName {
+                    key: "aero",
+                    value: s.to_owned(),
+                    allowed: "morelli, stevens",
+                });
+            }
+        };
+        let mut controller = LowLevelController::default();
+        match f.gains.as_deref() {
+            None | Some("aerobench") => {}
+            Some("aerobench-matlab") => controller.gains = LqrGains::aerobench_matlab(),
+            Some(s) => {
+                return Err(MissionError::UnknownName {
+                    key: "gains",
+                    value: s.to_owned(),
+                    allowed: "aerobench, aerobench-matlab",
+                });
+            }
+        }
+        let airspace = match &f.airspace {
+            None => None,
+            Some(a) => {
+                for (key, [lo, hi]) in [
+                    ("airspace.east_ft", a.east_ft),
+                    ("airspace.north_ft", a.north_ft),
+                    ("airspace.alt_ft", a.alt_ft),
+                ] {
+                    if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                        return Err(MissionError::OutOfRange {
+                            key: key.to_owned(),
+                            value: lo,
+                            allowed: "a finite range [min, max] with min < max",
+                        });
+                    }
+                }
+                Some(Airspace {
+                    east_ft: a.east_ft,
+                    north_ft: a.north_ft,
+                    alt_ft: a.alt_ft,
+                })
+            }
+        };
+        Ok(Self {
+            name: f.name.unwrap_or_else(|| "custom".to_owned()),
+            description: f.description.unwrap_or_default(),
+            initial_state: x,
+            waypoints,
+            capture_range_ft: range(
+                "capture_range_ft",
+                f.capture_range_ft.unwrap_or(250.0),
+                1.0,
+                1e5,
+                "in [1, 1e5] ft",
+            )?,
+            time_limit_s: range("time_limit_s", f.time_limit_s, 0.1, 1e5, "in [0.1, 1e5] s")?,
+            aero,
+            controller,
+            autopilot: WaypointAutopilotSettings::default(),
+            airspace,
+            envelope: Envelope::default(),
+            autonomy: f
+                .autonomy
+                .as_deref()
+                .map_or(Ok(Autonomy::RemotePilot), |s| parse_autonomy("autonomy", s))?,
+            lost_link: f
+                .lost_link
+                .as_deref()
+                .map_or(Ok(LostLinkPolicy::ZeroCommands), |s| {
+                    parse_lost_link("lost_link", s)
+                })?,
+            arrival: f
+                .arrival
+                .as_deref()
+                .map_or(Ok(ArrivalRule::Paper), |s| parse_arrival("arrival", s))?,
+        })
+    }
+}

@@ -1,0 +1,1170 @@
+//! The closed-loop simulator: one waypoint mission of the controlled F-16
+//! flown with the C2 link in the loop.
+//!
+//! Build a [`Simulator`] once from a [`Mission`] and [`SimSettings`], then
+//! call [`Simulator::fly`]`(p_a, eps_s, master_seed, sample_index)` as often
+//! as needed: after the first run nothing allocates, and all randomness (the
+//! link trace) comes from `commlink::substream_rng(master_seed,
+//! sample_index, Substream::LINK)`, so sample `i` is bit-identical on any
+//! thread and in any order.
+//!
+//! # Timing model (continuous station)
+//! With downlink latency `eps_down`, uplink latency `eps_up` and
+//! `D = eps_up + eps_down`, the command applied on board at time `t` is the
+//! one the station computed at `t - eps_up` from the telemetry of
+//! `sigma = t - D`:
+//!
+//! - [`Autonomy::RemotePilot`]: `u(t) = LQR(x(sigma), e(t - eps_up),
+//!   AP(x(sigma)))` where the station's integrators are
+//!   `e(s) = integral_0^s [y(tau - eps_down) - r(tau)] dtau` with the
+//!   downlinked measurements `y = (Nz, ps, Ny + r)`. This equals
+//!   `E(s - eps_down) - E(-eps_down)` for the on-board-clock integral
+//!   `E(t) = integral [y - AP(x)]`, which is what is integrated (states
+//!   13..16) and read back from the dense-output history, so the delay costs
+//!   no accuracy.
+//! - [`Autonomy::RemoteAutopilot`]: the inner loop runs on board on its own
+//!   integrators with the references `AP(x(sigma))`.
+//! - [`Autonomy::Onboard`]: the benchmark's closed loop; the link is
+//!   ignored.
+//!
+//! Before `t = 0` everything is frozen at the initial state and the
+//! station's first command. The link decides per [`ArrivalRule`] whether a
+//! command arrives; if not, the [`LostLinkPolicy`] applies. Every change of
+//! the right-hand side (a link switch shifted by its delay, a capture, the
+//! station's delayed view of a capture at `t_c + D`, the instants `eps_up`
+//! and `D` where the frozen pre-history ends) is an event at which the
+//! integrator stops exactly. See `docs/simulator.md`.
+
+mod outcome;
+mod settings;
+
+use std::collections::VecDeque;
+
+use commlink::{LinkModel, LinkTrace, MarkovLink, StartState, Substream, substream_rng};
+use f16_control::autopilot::flight_path_angle;
+use f16_control::{
+    Autopilot, AutopilotError, LowLevelController, References, Waypoint, WaypointAutopilot,
+};
+use f16_dynamics::{ControlVector, Envelope, EnvelopeViolation, F16, NUM_STATES, StateVector, idx};
+
+pub use outcome::{FailureReason, Outcome, RunSummary};
+pub use settings::{ArrivalRule, Autonomy, CaptureCheck, LostLinkPolicy, SimSettings};
+
+use crate::integrate::{Method, Segment, Step, dopri5_step, rk4_step};
+use crate::mission::{Airspace, Mission};
+
+/// Number of integrated states: 13 aircraft states, 3 controller
+/// integrators (on-board inner loop, or the station's integrators on the
+/// on-board clock under [`Autonomy::RemotePilot`]) and 3 integrators of the
+/// on-board [`LostLinkPolicy::LevelHold`] fallback under remote piloting.
+pub const SIM_STATES: usize = 19;
+/// Components in the step-size control norm: the aircraft states and the
+/// controller integrators.
+const N_ERR: usize = 16;
+const I0: usize = NUM_STATES;
+const F0: usize = NUM_STATES + 3;
+
+/// The simulator state vector.
+pub type SimState = [f64; SIM_STATES];
+
+/// A guidance law indexed by mode: the seam for user autopilots.
+///
+/// The simulator keeps the mode (the target waypoint index, `0..=n` with `n`
+/// meaning all captured) itself, because it locates captures exactly and
+/// must evaluate the law in the mode the station was in at a delayed
+/// instant; `references` must be a pure function of `(target, x)`.
+pub trait Guidance {
+    /// The references for aircraft state `x` while flying to waypoint
+    /// `target` (`target == n_waypoints` after the last capture).
+    fn references(&self, target: usize, x: &StateVector) -> References;
+}
+
+/// Any [`Autopilot`] as a [`Guidance`]: one copy of the autopilot per mode,
+/// built once by a closure.
+#[derive(Debug, Clone)]
+pub struct ModalAutopilot<A> {
+    modes: Vec<A>,
+}
+
+impl<A: Autopilot> ModalAutopilot<A> {
+    /// `n_modes` copies, `make(k)` being the autopilot in mode `k` (flying to
+    /// waypoint `k`; `k = n_modes - 1` is "done").
+    pub fn new(n_modes: usize, make: impl FnMut(usize) -> A) -> Self {
+        Self {
+            modes: (0..n_modes.max(1)).map(make).collect(),
+        }
+    }
+}
+
+impl ModalAutopilot<WaypointAutopilot> {
+    /// The benchmark's waypoint autopilot over `waypoints`, one copy per
+    /// target index `0..=n`.
+    ///
+    /// # Errors
+    /// As [`WaypointAutopilot::new`].
+    pub fn waypoint(
+        waypoints: &[Waypoint],
+        settings: f16_control::WaypointAutopilotSettings,
+    ) -> Result<Self, AutopilotError> {
+        let base = WaypointAutopilot::new(waypoints.to_vec(), settings)?;
+        Ok(Self::new(waypoints.len() + 1, |k| {
+            let mut a = base.clone();
+            a.set_target(k, 0.0);
+            a
+        }))
+    }
+}
+
+impl<A: Autopilot> Guidance for ModalAutopilot<A> {
+    #[inline]
+    fn references(&self, target: usize, x: &StateVector) -> References {
+        let k = target.min(self.modes.len() - 1);
+        self.modes[k].references(x)
+    }
+}
+
+/// The benchmark's waypoint autopilot as a [`Guidance`].
+pub type WaypointGuidance = ModalAutopilot<WaypointAutopilot>;
+
+/// Bad input to the simulator.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SimError {
+    /// A run argument or setting is out of range.
+    #[error("`{field}` must be {allowed}, got {value}")]
+    Setting {
+        /// The argument or setting.
+        field: &'static str,
+        /// The value given.
+        value: f64,
+        /// The allowed range.
+        allowed: &'static str,
+    },
+    /// The link could not be built or sampled.
+    #[error(transparent)]
+    Link(#[from] commlink::LinkError),
+    /// The link rates could not be built from `P_A`.
+    #[error(transparent)]
+    Rates(#[from] rcp_metrics::RcpError),
+    /// The autopilot could not be built.
+    #[error(transparent)]
+    Autopilot(#[from] AutopilotError),
+}
+
+/// One sample of a recorded trajectory.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrajectoryRow {
+    /// Time, s.
+    pub t_s: f64,
+    /// The 13 aircraft states.
+    pub x: StateVector,
+    /// The controller integrators in use (station's under remote piloting).
+    pub integrators: [f64; 3],
+    /// The references the inner loop flew `[Nz_ref, ps_ref, Ny_r_ref,
+    /// throttle]`.
+    pub references: [f64; 4],
+    /// The applied control `[throttle, elevator_deg, aileron_deg,
+    /// rudder_deg]`.
+    pub control: ControlVector,
+    /// Whether commands arrived (the application mask).
+    pub link_on: bool,
+    /// The target waypoint index (true state).
+    pub target: usize,
+}
+
+/// A trajectory on the output grid `t = k / rate_hz`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// The output rate, Hz.
+    pub rate_hz: f64,
+    /// The samples.
+    pub rows: Vec<TrajectoryRow>,
+}
+
+impl Trajectory {
+    /// An empty trajectory at `rate_hz` (Hz).
+    #[must_use]
+    pub fn new(rate_hz: f64) -> Self {
+        Self {
+            rate_hz,
+            rows: Vec::new(),
+        }
+    }
+}
+
+/// The values the right-hand side computes besides the derivative.
+#[derive(Debug, Clone, Copy)]
+struct Aux {
+    u: ControlVector,
+    refs: References,
+    integrators: [f64; 3],
+}
+
+/// Per-run mutable context that changes only at events.
+#[derive(Debug, Clone, Copy)]
+struct Ctx {
+    /// Delays.
+    eps_up_s: f64,
+    eps_down_s: f64,
+    d_s: f64,
+    /// Target (true state) and the station's view at `t - D`.
+    tgt_now: usize,
+    tgt_delayed: usize,
+    /// Commands arrive.
+    link_ok: bool,
+    up_on: bool,
+    down_on: bool,
+    held_u: ControlVector,
+    held_refs: References,
+    level_alt_ft: f64,
+    level_vt_ftps: f64,
+    /// Pre-history of the station integrators, `E(s) = s * dy0` for `s < 0`.
+    dy0: [f64; 3],
+}
+
+/// The dense-output history of the run.
+#[derive(Debug, Clone, Default)]
+struct History {
+    segs: VecDeque<Segment<SIM_STATES>>,
+    tentative: Option<Segment<SIM_STATES>>,
+}
+
+impl History {
+    #[inline]
+    fn read(&self, t_s: f64, out: &mut [f64; 16]) {
+        let seg = match (self.segs.back(), &self.tentative) {
+            (Some(last), Some(tent)) if t_s > last.t1_s() => tent,
+            (None, Some(tent)) => tent,
+            (Some(last), _) if t_s >= last.t0_s => last,
+            (Some(_), _) => {
+                let k = self.segs.partition_point(|s| s.t0_s <= t_s);
+                &self.segs[k.saturating_sub(1)]
+            }
+            (None, None) => {
+                *out = [f64::NAN; 16];
+                return;
+            }
+        };
+        seg.eval_into(t_s, out, 0);
+    }
+}
+
+/// The right-hand side with everything it reads.
+struct Rhs<'a, G> {
+    model: &'a F16,
+    llc: &'a LowLevelController,
+    guidance: &'a G,
+    autonomy: Autonomy,
+    policy: LostLinkPolicy,
+    ap: &'a f16_control::WaypointAutopilotSettings,
+    x0: &'a StateVector,
+    c0: ControlVector,
+    ctx: &'a Ctx,
+    hist: &'a History,
+}
+
+#[inline]
+fn aircraft(y: &SimState) -> StateVector {
+    let mut x = [0.0; NUM_STATES];
+    x.copy_from_slice(&y[..NUM_STATES]);
+    x
+}
+
+/// The on-board fallback law: wings level, hold altitude and airspeed.
+fn level_hold_refs(
+    s: &f16_control::WaypointAutopilotSettings,
+    x: &StateVector,
+    alt_ft: f64,
+    vt_ftps: f64,
+) -> References {
+    let h_dot = x[idx::VT] * flight_path_angle(x).sin();
+    let nz = s.altitude_gain * (alt_ft - x[idx::ALT]) - s.climb_rate_gain * h_dot;
+    References {
+        nz_g: nz.min(s.nz_limits_g[1]).max(s.nz_limits_g[0]),
+        ps_radps: s.roll_gain * (0.0 - x[idx::PHI]) - s.roll_rate_gain * x[idx::P],
+        ny_r: 0.0,
+        throttle: (s.throttle_gain * (vt_ftps - x[idx::VT])).clamp(0.0, 1.0),
+    }
+}
+
+impl<G: Guidance> Rhs<'_, G> {
+    /// The command the station's side would have applied at `t` on a
+    /// perfect link: surfaces and throttle (remote piloting) or references
+    /// (remote autopilot), from the delayed view.
+    #[inline]
+    fn station(&self, t: f64, y: &SimState, x: &StateVector) -> (ControlVector, References) {
+        let c = self.ctx;
+        if c.d_s <= 0.0 {
+            let refs = self.guidance.references(c.tgt_now, x);
+            let i = [y[I0], y[I0 + 1], y[I0 + 2]];
+            return (self.llc.control(x, &i, &refs), refs);
+        }
+        let sigma = t - c.d_s;
+        if self.autonomy == Autonomy::RemotePilot && t - c.eps_up_s < 0.0 {
+            // Before the station's first command arrives: its command at 0.
+            let refs = self.guidance.references(0, self.x0);
+            return (self.c0, refs);
+        }
+        let (xs, es) = if sigma < 0.0 {
+            (
+                *self.x0,
+                [sigma * c.dy0[0], sigma * c.dy0[1], sigma * c.dy0[2]],
+            )
+        } else {
+            let mut buf = [0.0; 16];
+            self.hist.read(sigma, &mut buf);
+            let mut xs = [0.0; NUM_STATES];
+            xs.copy_from_slice(&buf[..NUM_STATES]);
+            (xs, [buf[13], buf[14], buf[15]])
+        };
+        let refs = self.guidance.references(c.tgt_delayed, &xs);
+        if self.autonomy == Autonomy::RemotePilot {
+            // e(s) = E(sigma) - E(-eps_down), E(s) = s dy0 before 0.
+            let off = -c.eps_down_s;
+            let e = [
+                es[0] - off * c.dy0[0],
+                es[1] - off * c.dy0[1],
+                es[2] - off * c.dy0[2],
+            ];
+            (self.llc.control(&xs, &e, &refs), refs)
+        } else {
+            ([0.0; 4], refs)
+        }
+    }
+
+    #[inline]
+    fn eval(&self, t: f64, y: &SimState, dy: &mut SimState) -> Aux {
+        let x = aircraft(y);
+        let i = [y[I0], y[I0 + 1], y[I0 + 2]];
+        let c = self.ctx;
+        let (u, refs_flown, d_i_refs, fallback) = match self.autonomy {
+            Autonomy::Onboard => {
+                let refs = self.guidance.references(c.tgt_now, &x);
+                (self.llc.control(&x, &i, &refs), refs, refs, None)
+            }
+            Autonomy::RemoteAutopilot => {
+                let refs = if c.link_ok {
+                    self.station(t, y, &x).1
+                } else {
+                    match self.policy {
+                        LostLinkPolicy::ZeroCommands => References {
+                            throttle: c.held_refs.throttle,
+                            ..References::default()
+                        },
+                        LostLinkPolicy::HoldLast => c.held_refs,
+                        LostLinkPolicy::LevelHold => {
+                            level_hold_refs(self.ap, &x, c.level_alt_ft, c.level_vt_ftps)
+                        }
+                    }
+                };
+                (self.llc.control(&x, &i, &refs), refs, refs, None)
+            }
+            Autonomy::RemotePilot => {
+                let now_refs = if c.d_s <= 0.0 && c.link_ok {
+                    None
+                } else {
+                    Some(self.guidance.references(c.tgt_now, &x))
+                };
+                if c.link_ok {
+                    let (u, refs) = self.station(t, y, &x);
+                    (u, refs, now_refs.unwrap_or(refs), None)
+                } else {
+                    let now = now_refs.unwrap_or_default();
+                    match self.policy {
+                        LostLinkPolicy::ZeroCommands => ([0.0; 4], now, now, None),
+                        LostLinkPolicy::HoldLast => (c.held_u, now, now, None),
+                        LostLinkPolicy::LevelHold => {
+                            let lr = level_hold_refs(self.ap, &x, c.level_alt_ft, c.level_vt_ftps);
+                            let fi = [y[F0], y[F0 + 1], y[F0 + 2]];
+                            (self.llc.control(&x, &fi, &lr), lr, now, Some(lr))
+                        }
+                    }
+                }
+            }
+        };
+        let d = self.model.derivatives(&x, &u);
+        let (ps, ny_r) = self.llc.measured_ps_nyr(&x, &d);
+        dy[..NUM_STATES].copy_from_slice(&d.xdot);
+        dy[I0] = d.nz_g - d_i_refs.nz_g;
+        dy[I0 + 1] = ps - d_i_refs.ps_radps;
+        dy[I0 + 2] = ny_r - d_i_refs.ny_r;
+        if let Some(lr) = fallback {
+            dy[F0] = d.nz_g - lr.nz_g;
+            dy[F0 + 1] = ps - lr.ps_radps;
+            dy[F0 + 2] = ny_r - lr.ny_r;
+        } else {
+            dy[F0] = 0.0;
+            dy[F0 + 1] = 0.0;
+            dy[F0 + 2] = 0.0;
+        }
+        Aux {
+            u,
+            refs: refs_flown,
+            integrators: i,
+        }
+    }
+}
+
+/// The mission simulator. Build once, fly many times.
+#[derive(Debug, Clone)]
+pub struct Simulator<G = WaypointGuidance> {
+    settings: SimSettings,
+    model: F16,
+    llc: LowLevelController,
+    ap_settings: f16_control::WaypointAutopilotSettings,
+    guidance: G,
+    waypoints: Vec<Waypoint>,
+    capture_range_ft: f64,
+    time_limit_s: f64,
+    x0: StateVector,
+    envelope: Envelope,
+    airspace: Option<Airspace>,
+    // Reused buffers.
+    trace: LinkTrace,
+    hist: History,
+    captures_s: Vec<f64>,
+}
+
+/// Largest step of the exact capture root search, s (its tolerance).
+const ROOT_TOL_S: f64 = 1e-12;
+
+impl Simulator<WaypointGuidance> {
+    /// A simulator of `mission` with the benchmark's waypoint autopilot.
+    ///
+    /// # Errors
+    /// [`SimError::Setting`] for a bad setting; [`SimError::Autopilot`] for
+    /// bad waypoints.
+    pub fn new(mission: &Mission, settings: SimSettings) -> Result<Self, SimError> {
+        let mut ap = mission.autopilot;
+        ap.capture_range_ft = mission.capture_range_ft;
+        let g = ModalAutopilot::waypoint(&mission.waypoints, ap)?;
+        Self::with_guidance(mission, settings, g)
+    }
+}
+
+impl<G: Guidance> Simulator<G> {
+    /// A simulator of `mission` flown by the guidance law `guidance`
+    /// (captures are still those of the mission's waypoints).
+    ///
+    /// # Errors
+    /// [`SimError::Setting`] for a bad setting.
+    pub fn with_guidance(
+        mission: &Mission,
+        settings: SimSettings,
+        guidance: G,
+    ) -> Result<Self, SimError> {
+        settings.validate()?;
+        let mut hist = History::default();
+        hist.segs.reserve(4096);
+        Ok(Self {
+            settings,
+            model: F16::with_aero(mission.aero),
+            llc: mission.controller,
+            ap_settings: mission.autopilot,
+            guidance,
+            waypoints: mission.waypoints.clone(),
+            capture_range_ft: mission.capture_range_ft,
+            time_limit_s: mission.time_limit_s,
+            x0: mission.initial_state,
+            envelope: mission.envelope,
+            airspace: mission.airspace,
+            trace: LinkTrace::default(),
+            hist,
+            captures_s: Vec::with_capacity(mission.waypoints.len()),
+        })
+    }
+
+    /// The settings.
+    #[must_use]
+    pub const fn settings(&self) -> &SimSettings {
+        &self.settings
+    }
+
+    /// The capture times (s) of the last run, one per captured waypoint.
+    #[must_use]
+    pub fn waypoint_times_s(&self) -> &[f64] {
+        &self.captures_s
+    }
+
+    /// The link trace of the last run.
+    #[must_use]
+    pub const fn last_trace(&self) -> &LinkTrace {
+        &self.trace
+    }
+
+    /// Flies the mission with the paper's link: availability `p_a` (rates
+    /// from [`SimSettings::link_family`], starting on), one-way latency
+    /// `eps_s` both ways (control delay `2 eps`), the link trace of sample
+    /// `sample_index` of the sweep seeded `master_seed`.
+    ///
+    /// # Errors
+    /// [`SimError`] naming `p_a` or `eps_s` when out of range.
+    pub fn fly(
+        &mut self,
+        p_a: f64,
+        eps_s: f64,
+        master_seed: u64,
+        sample_index: u64,
+    ) -> Result<RunSummary, SimError> {
+        check_probability("p_a", p_a)?;
+        let rates = self.settings.link_family.with_availability(p_a)?;
+        let link = MarkovLink::new(rates, StartState::On);
+        self.fly_link(&link, eps_s, eps_s, master_seed, sample_index, None)
+    }
+
+    /// Flies the mission over any [`LinkModel`], with uplink and downlink
+    /// latencies `eps_up_s`, `eps_down_s` (s), recording the trajectory into
+    /// `trajectory` if given.
+    ///
+    /// # Errors
+    /// [`SimError`] naming a latency when out of range, or the link's error.
+    pub fn fly_link<L: LinkModel + ?Sized>(
+        &mut self,
+        link: &L,
+        eps_up_s: f64,
+        eps_down_s: f64,
+        master_seed: u64,
+        sample_index: u64,
+        trajectory: Option<&mut Trajectory>,
+    ) -> Result<RunSummary, SimError> {
+        check_latency("eps_up_s", eps_up_s)?;
+        check_latency("eps_down_s", eps_down_s)?;
+        let mut rng = substream_rng(master_seed, sample_index, Substream::LINK);
+        let mut trace = std::mem::take(&mut self.trace);
+        let horizon = self.time_limit_s + self.settings.fly_after_completion_s + 1.0;
+        let r = link.sample_trace_into(horizon, &mut rng, &mut trace);
+        let out = r.map(|()| self.run(&trace, eps_up_s, eps_down_s, trajectory));
+        self.trace = trace;
+        Ok(out?)
+    }
+
+    /// Flies the mission over a given link trace (deterministic).
+    ///
+    /// # Errors
+    /// [`SimError`] naming a latency when out of range.
+    pub fn fly_trace(
+        &mut self,
+        trace: &LinkTrace,
+        eps_up_s: f64,
+        eps_down_s: f64,
+        trajectory: Option<&mut Trajectory>,
+    ) -> Result<RunSummary, SimError> {
+        check_latency("eps_up_s", eps_up_s)?;
+        check_latency("eps_down_s", eps_down_s)?;
+        Ok(self.run(trace, eps_up_s, eps_down_s, trajectory))
+    }
+
+    fn rhs<'a>(&'a self, ctx: &'a Ctx, c0: ControlVector) -> Rhs<'a, G> {
+        Rhs {
+            model: &self.model,
+            llc: &self.llc,
+            guidance: &self.guidance,
+            autonomy: self.settings.autonomy,
+            policy: self.settings.lost_link,
+            ap: &self.ap_settings,
+            x0: &self.x0,
+            c0,
+            ctx,
+            hist: &self.hist,
+        }
+    }
+
+    fn slant_ft(&self, target: usize, y: &[f64]) -> f64 {
+        self.waypoints.get(target).map_or(f64::INFINITY, |w| {
+            let de = w.east_ft - y[idx::EAST];
+            let dn = w.north_ft - y[idx::NORTH];
+            let dh = w.alt_ft - y[idx::ALT];
+            let hr = (de * de + dn * dn).sqrt();
+            (hr * hr + dh * dh).sqrt()
+        })
+    }
+
+    fn slant_at(&self, seg: &Segment<SIM_STATES>, target: usize, t: f64) -> f64 {
+        let mut p = [0.0; 3];
+        seg.eval_into(t, &mut p, idx::NORTH);
+        // p = [north, east, alt]
+        let mut y = [0.0; NUM_STATES];
+        y[idx::NORTH] = p[0];
+        y[idx::EAST] = p[1];
+        y[idx::ALT] = p[2];
+        self.slant_ft(target, &y)
+    }
+
+    /// The first capture of `target` in `(t0, t1]` on the segment, and the
+    /// closest approach seen.
+    fn find_capture(
+        &self,
+        seg: &Segment<SIM_STATES>,
+        target: usize,
+        t0: f64,
+        t1: f64,
+    ) -> (Option<f64>, f64) {
+        let r = self.capture_range_ft;
+        let mut closest = f64::INFINITY;
+        match self.settings.capture {
+            CaptureCheck::Grid { rate_hz } => {
+                let k0 = (t0 * rate_hz).floor();
+                let mut k = k0;
+                loop {
+                    let tk = k / rate_hz;
+                    if tk > t1 {
+                        break;
+                    }
+                    if tk > t0 {
+                        let g = self.slant_at(seg, target, tk);
+                        closest = closest.min(g);
+                        if g < r {
+                            return (Some(tk), closest);
+                        }
+                    }
+                    k += 1.0;
+                }
+                (None, closest)
+            }
+            CaptureCheck::Exact => {
+                let mut prev = t0;
+                for q in 1..=4 {
+                    let tq = if q == 4 {
+                        t1
+                    } else {
+                        t0 + (t1 - t0) * f64::from(q) / 4.0
+                    };
+                    let g = self.slant_at(seg, target, tq);
+                    closest = closest.min(g);
+                    if g < r {
+                        // Bisection for the first instant below the range.
+                        let (mut a, mut b) = (prev, tq);
+                        while b - a > ROOT_TOL_S {
+                            let m = 0.5 * (a + b);
+                            if m <= a || m >= b {
+                                break;
+                            }
+                            if self.slant_at(seg, target, m) < r {
+                                b = m;
+                            } else {
+                                a = m;
+                            }
+                        }
+                        return (Some(b), closest);
+                    }
+                    prev = tq;
+                }
+                (None, closest)
+            }
+        }
+    }
+
+    fn check_state(&self, y: &[f64]) -> Option<FailureReason> {
+        let x = {
+            let mut x = [0.0; NUM_STATES];
+            x.copy_from_slice(&y[..NUM_STATES]);
+            x
+        };
+        if let Err(v) = self.envelope.check(&x) {
+            return Some(match v {
+                EnvelopeViolation::BelowGround { .. } => FailureReason::GroundImpact,
+                EnvelopeViolation::NonFinite { .. } => FailureReason::NonFinite,
+                other => FailureReason::Envelope(other),
+            });
+        }
+        if y[I0..F0 + 3].iter().any(|v| !v.is_finite()) {
+            return Some(FailureReason::NonFinite);
+        }
+        if let Some(a) = &self.airspace {
+            for (bound, value, [lo, hi]) in [
+                ("east_ft", x[idx::EAST], a.east_ft),
+                ("north_ft", x[idx::NORTH], a.north_ft),
+                ("alt_ft", x[idx::ALT], a.alt_ft),
+            ] {
+                if !(lo..=hi).contains(&value) {
+                    return Some(FailureReason::AirspaceExit {
+                        bound,
+                        value_ft: value,
+                    });
+                }
+            }
+        }
+        None
+    }
+
+    /// The first instant in `(t0, t1]` at which the state fails the checks,
+    /// by bisection on the segment, with its reason.
+    fn locate_failure(
+        &self,
+        seg: &Segment<SIM_STATES>,
+        t0: f64,
+        t1: f64,
+        reason: FailureReason,
+    ) -> (f64, FailureReason) {
+        let mut y = [0.0; SIM_STATES];
+        let (mut a, mut b, mut why) = (t0, t1, reason);
+        for _ in 0..60 {
+            let m = 0.5 * (a + b);
+            if m <= a || m >= b {
+                break;
+            }
+            seg.eval_into(m, &mut y, 0);
+            match self.check_state(&y) {
+                Some(r) => {
+                    b = m;
+                    why = r;
+                }
+                None => a = m,
+            }
+        }
+        (b, why)
+    }
+
+    #[allow(
+        clippy::too_many_lines,
+        reason = "the event loop reads best in one piece"
+    )]
+    fn run(
+        &mut self,
+        trace: &LinkTrace,
+        eps_up_s: f64,
+        eps_down_s: f64,
+        mut traj: Option<&mut Trajectory>,
+    ) -> RunSummary {
+        let autonomy = self.settings.autonomy;
+        let remote = autonomy != Autonomy::Onboard;
+        let d_s = if remote { eps_up_s + eps_down_s } else { 0.0 };
+        let (eps_up_s, eps_down_s) = if remote {
+            (eps_up_s, eps_down_s)
+        } else {
+            (0.0, 0.0)
+        };
+        self.captures_s.clear();
+        self.hist.segs.clear();
+        self.hist.tentative = None;
+        let n_wp = self.waypoints.len();
+
+        // Pre-history of the station (remote piloting): its first command
+        // and the measured error rates at the initial state.
+        let ref0 = self.guidance.references(0, &self.x0);
+        let c0 = self.llc.control(&self.x0, &[0.0; 3], &ref0);
+        let d0 = self.model.derivatives(&self.x0, &c0);
+        let (ps0, nyr0) = self.llc.measured_ps_nyr(&self.x0, &d0);
+        let dy0 = [d0.nz_g - ref0.nz_g, ps0 - ref0.ps_radps, nyr0 - ref0.ny_r];
+        let init_on = trace.initial_on();
+        let mut ctx = Ctx {
+            eps_up_s,
+            eps_down_s,
+            d_s,
+            tgt_now: 0,
+            tgt_delayed: 0,
+            link_ok: !remote || init_on,
+            up_on: init_on,
+            down_on: init_on,
+            held_u: c0,
+            held_refs: ref0,
+            level_alt_ft: self.x0[idx::ALT],
+            level_vt_ftps: self.x0[idx::VT],
+            dy0,
+        };
+        // Mask event shifts: uplink view X(t - shift_up), downlink X(t - D).
+        let packet = self.settings.arrival == ArrivalRule::Packet;
+        let shift_up = if packet { eps_up_s } else { 0.0 };
+        let sw = trace.switches_s();
+        let (mut i_up, mut i_down) = (0usize, if packet { 0 } else { sw.len() });
+        if !remote {
+            i_up = sw.len();
+            i_down = sw.len();
+        }
+        let mut next_delayed = 0usize;
+        let fixed_events = [eps_up_s, d_s];
+
+        let mut y: SimState = [0.0; SIM_STATES];
+        y[..NUM_STATES].copy_from_slice(&self.x0);
+        let mut t = 0.0_f64;
+        let mut f0 = [0.0; SIM_STATES];
+        let mut evals: u64 = 0;
+        let mut aux = self.rhs(&ctx, c0).eval(t, &y, &mut f0);
+        evals += 1;
+        let (mut h, adaptive, rtol, atol, h_max) = match self.settings.method {
+            Method::Rk4 { h_s } => (h_s, false, 0.0, 0.0, h_s),
+            Method::Dopri5 {
+                rtol,
+                atol,
+                h_max_s,
+            } => (h_max_s.min(0.01), true, rtol, atol, h_max_s),
+        };
+        let (mut accepted, mut rejected) = (0u64, 0u64);
+        let mut completed_at: Option<f64> = None;
+        let mut capture_stop: Option<f64> = None;
+        let mut closest_miss = f64::INFINITY;
+        let mut min_closing = f64::INFINITY;
+        let mut on_time = 0.0;
+        let time_limit = self.time_limit_s;
+        let fly_after = self.settings.fly_after_completion_s;
+        let rate = traj.as_ref().map_or(0.0, |tr| tr.rate_hz);
+        let mut next_out_k = 0.0_f64;
+        if let Some(tr) = traj.as_deref_mut() {
+            tr.rows.clear();
+            tr.rows.push(TrajectoryRow {
+                t_s: 0.0,
+                x: self.x0,
+                integrators: aux.integrators,
+                references: aux.refs.to_array(),
+                control: aux.u,
+                link_on: ctx.link_ok,
+                target: 0,
+            });
+            next_out_k = 1.0;
+        }
+        let summary =
+            |outcome, ctx: &Ctx, closest, min_closing, on_time: f64, t_end: f64, a, r, e| {
+                RunSummary {
+                    outcome,
+                    waypoints_captured: ctx.tgt_now,
+                    closest_miss_ft: closest,
+                    min_capture_closing_speed_ftps: min_closing,
+                    link_on_fraction: if t_end > 0.0 { on_time / t_end } else { 1.0 },
+                    steps_accepted: a,
+                    steps_rejected: r,
+                    rhs_evaluations: e,
+                }
+            };
+
+        loop {
+            // --- events at t ---
+            let mut changed = false;
+            loop {
+                let tu = sw.get(i_up).map_or(f64::INFINITY, |s| s + shift_up);
+                let td = sw.get(i_down).map_or(f64::INFINITY, |s| s + d_s);
+                let tdl = self
+                    .captures_s
+                    .get(next_delayed)
+                    .map_or(f64::INFINITY, |c| c + d_s);
+                if tu <= t {
+                    ctx.up_on = !ctx.up_on;
+                    i_up += 1;
+                } else if td <= t {
+                    ctx.down_on = !ctx.down_on;
+                    i_down += 1;
+                } else if tdl <= t {
+                    ctx.tgt_delayed += 1;
+                    next_delayed += 1;
+                } else {
+                    break;
+                }
+                changed = true;
+            }
+            let ok = !remote || (ctx.up_on && ctx.down_on);
+            if ok != ctx.link_ok {
+                if !ok {
+                    // Link lost at t: hold what was arriving, set fallback.
+                    let rhs = self.rhs(&ctx, c0);
+                    let x = aircraft(&y);
+                    let (u, refs) = rhs.station(t, &y, &x);
+                    ctx.held_u = u;
+                    ctx.held_refs = refs;
+                    ctx.level_alt_ft = x[idx::ALT];
+                    ctx.level_vt_ftps = x[idx::VT];
+                    if autonomy == Autonomy::RemotePilot {
+                        y[F0] = 0.0;
+                        y[F0 + 1] = 0.0;
+                        y[F0 + 2] = 0.0;
+                    }
+                }
+                ctx.link_ok = ok;
+                changed = true;
+            }
+            #[allow(clippy::float_cmp, reason = "t lands exactly on the event time")]
+            if fixed_events.iter().any(|&e| e > 0.0 && e == t) {
+                changed = true;
+            }
+            if changed {
+                aux = self.rhs(&ctx, c0).eval(t, &y, &mut f0);
+                evals += 1;
+            }
+            // --- end of run? ---
+            if let Some(tc) = completed_at {
+                if t >= tc + fly_after {
+                    let o = Outcome::Success {
+                        completion_time_s: tc,
+                    };
+                    return summary(
+                        o,
+                        &ctx,
+                        closest_miss,
+                        min_closing,
+                        on_time,
+                        t,
+                        accepted,
+                        rejected,
+                        evals,
+                    );
+                }
+            } else if t >= time_limit {
+                let o = Outcome::Failure {
+                    reason: FailureReason::TimeLimit,
+                    time_s: time_limit,
+                };
+                return summary(
+                    o,
+                    &ctx,
+                    closest_miss,
+                    min_closing,
+                    on_time,
+                    t,
+                    accepted,
+                    rejected,
+                    evals,
+                );
+            }
+            if accepted + rejected >= self.settings.max_steps {
+                let o = Outcome::Failure {
+                    reason: FailureReason::StepLimit,
+                    time_s: t,
+                };
+                return summary(
+                    o,
+                    &ctx,
+                    closest_miss,
+                    min_closing,
+                    on_time,
+                    t,
+                    accepted,
+                    rejected,
+                    evals,
+                );
+            }
+            // --- next stop ---
+            let mut t_stop = completed_at.map_or(time_limit, |tc| tc + fly_after);
+            if remote {
+                t_stop = t_stop
+                    .min(sw.get(i_up).map_or(f64::INFINITY, |s| s + shift_up))
+                    .min(sw.get(i_down).map_or(f64::INFINITY, |s| s + d_s))
+                    .min(
+                        self.captures_s
+                            .get(next_delayed)
+                            .map_or(f64::INFINITY, |c| c + d_s),
+                    );
+                for &e in &fixed_events {
+                    if e > t {
+                        t_stop = t_stop.min(e);
+                    }
+                }
+            }
+            if let Some(cs) = capture_stop {
+                t_stop = t_stop.min(cs);
+            }
+            let remaining = t_stop - t;
+            let land = h >= remaining;
+            let h_try = if land { remaining } else { h };
+            let t1 = if land { t_stop } else { t + h_try };
+
+            // --- one step (with a corrector pass when the delay overlaps) ---
+            let mut step: Step<SIM_STATES>;
+            {
+                let mut n_ev = 0u64;
+                let overlap = d_s > 0.0 && t1 - d_s > t;
+                let passes = if overlap { 2 } else { 1 };
+                step = self.one_step(&ctx, c0, t, &y, &f0, h_try, adaptive, rtol, atol, &mut n_ev);
+                for _ in 1..passes {
+                    self.hist.tentative = Some(step.segment);
+                    step =
+                        self.one_step(&ctx, c0, t, &y, &f0, h_try, adaptive, rtol, atol, &mut n_ev);
+                }
+                self.hist.tentative = None;
+                evals += n_ev;
+            }
+            if adaptive && (step.err.is_nan() || step.err > 1.0) {
+                rejected += 1;
+                let fac = if step.err.is_finite() {
+                    (0.9 * step.err.powf(-0.2)).clamp(0.2, 1.0)
+                } else {
+                    0.2
+                };
+                h = h_try * fac;
+                if h < 1e-10 {
+                    let o = Outcome::Failure {
+                        reason: FailureReason::NonFinite,
+                        time_s: t,
+                    };
+                    return summary(
+                        o,
+                        &ctx,
+                        closest_miss,
+                        min_closing,
+                        on_time,
+                        t,
+                        accepted,
+                        rejected,
+                        evals,
+                    );
+                }
+                continue;
+            }
+            let mut seg = step.segment;
+            seg.h_s = t1 - t;
+            // --- capture check ---
+            #[allow(
+                clippy::float_cmp,
+                reason = "t_stop is the capture time itself when it is the stop"
+            )]
+            let forced = capture_stop.is_some_and(|cs| land && cs == t_stop);
+            let mut captured_at_end = false;
+            if completed_at.is_none() && !forced {
+                let (tc, closest) = self.find_capture(&seg, ctx.tgt_now, t, t1);
+                closest_miss = closest_miss.min(closest);
+                if let Some(tc) = tc {
+                    if tc < t1 {
+                        // Redo the step to stop exactly at the capture.
+                        capture_stop = Some(tc);
+                        continue;
+                    }
+                    captured_at_end = true;
+                }
+            }
+            // --- accept ---
+            accepted += 1;
+            if ctx.link_ok {
+                on_time += t1 - t;
+            }
+            // Trajectory output on the grid.
+            if let Some(tr) = traj.as_deref_mut() {
+                loop {
+                    let tk = next_out_k / rate;
+                    if tk > t1 {
+                        break;
+                    }
+                    let mut yk = [0.0; SIM_STATES];
+                    seg.eval_into(tk, &mut yk, 0);
+                    let mut dk = [0.0; SIM_STATES];
+                    // The history already covers [.., t]: reads within this
+                    // step use the tentative segment.
+                    self.hist.tentative = Some(seg);
+                    let a = self.rhs(&ctx, c0).eval(tk, &yk, &mut dk);
+                    self.hist.tentative = None;
+                    tr.rows.push(TrajectoryRow {
+                        t_s: tk,
+                        x: aircraft(&yk),
+                        integrators: a.integrators,
+                        references: a.refs.to_array(),
+                        control: a.u,
+                        link_on: ctx.link_ok,
+                        target: ctx.tgt_now,
+                    });
+                    next_out_k += 1.0;
+                }
+            }
+            let t0 = t;
+            if d_s > 0.0 {
+                self.hist.segs.push_back(seg);
+                while self.hist.segs.len() > 1
+                    && self
+                        .hist
+                        .segs
+                        .front()
+                        .is_some_and(|s| s.t1_s() < t1 - d_s - 1e-9)
+                {
+                    self.hist.segs.pop_front();
+                }
+            }
+            y = step.y1;
+            f0 = step.f1;
+            t = t1;
+            // --- checks ---
+            if let Some(reason) = self.check_state(&y) {
+                let (tf, why) = self.locate_failure(&seg, t0, t1, reason);
+                let o = Outcome::Failure {
+                    reason: why,
+                    time_s: tf,
+                };
+                return summary(
+                    o,
+                    &ctx,
+                    closest_miss,
+                    min_closing,
+                    on_time,
+                    tf,
+                    accepted,
+                    rejected,
+                    evals,
+                );
+            }
+            if forced || captured_at_end {
+                capture_stop = None;
+                // Closing speed by a central difference on the segment.
+                let dt = 1e-4 * seg.h_s.max(1e-3);
+                let rate_ftps = (self.slant_at(&seg, ctx.tgt_now, t - dt)
+                    - self.slant_at(&seg, ctx.tgt_now, t))
+                    / dt;
+                min_closing = min_closing.min(rate_ftps);
+                self.captures_s.push(t);
+                ctx.tgt_now += 1;
+                if d_s <= 0.0 {
+                    ctx.tgt_delayed = ctx.tgt_now;
+                    next_delayed += 1;
+                }
+                if ctx.tgt_now == n_wp {
+                    completed_at = Some(t);
+                }
+                aux = self.rhs(&ctx, c0).eval(t, &y, &mut f0);
+                evals += 1;
+            }
+            let _ = aux;
+            if adaptive {
+                let fac = if step.err > 0.0 {
+                    (0.9 * step.err.powf(-0.2)).clamp(0.2, 5.0)
+                } else {
+                    5.0
+                };
+                // After a step clipped to an event keep the proposal.
+                h = (if land && h_try < h { h } else { h_try * fac }).min(h_max);
+            }
+        }
+    }
+
+    #[allow(clippy::too_many_arguments, reason = "internal hot-loop helper")]
+    fn one_step(
+        &self,
+        ctx: &Ctx,
+        c0: ControlVector,
+        t: f64,
+        y: &SimState,
+        f0: &SimState,
+        h: f64,
+        adaptive: bool,
+        rtol: f64,
+        atol: f64,
+        evals: &mut u64,
+    ) -> Step<SIM_STATES> {
+        let rhs = self.rhs(ctx, c0);
+        let mut f = |tt: f64, yy: &SimState, dy: &mut SimState| {
+            *evals += 1;
+            let _ = rhs.eval(tt, yy, dy);
+        };
+        if adaptive {
+            dopri5_step(&mut f, t, y, f0, h, rtol, atol, N_ERR)
+        } else {
+            rk4_step(&mut f, t, y, f0, h)
+        }
+    }
+}
+
+fn check_probability(field: &'static str, v: f64) -> Result<(), SimError> {
+    if (0.0..=1.0).contains(&v) {
+        Ok(())
+    } else {
+        Err(SimError::Setting {
+            field,
+            value: v,
+            allowed: "in [0, 1]",
+        })
+    }
+}
+
+fn check_latency(field: &'static str, v: f64) -> Result<(), SimError> {
+    if (0.0..=10.0).contains(&v) {
+        Ok(())
+    } else {
+        Err(SimError::Setting {
+            field,
+            value: v,
+            allowed: "in [0, 10] s",
+        })
+    }
+}
