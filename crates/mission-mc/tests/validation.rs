@@ -68,14 +68,11 @@ fn aerobench_waypoint_matches_the_reference_at_60_s() {
     .sqrt();
     let dvt = (row.x[0] - x_ref[0]).abs();
     eprintln!("t = 60 s: position error {dpos:.3e} ft, airspeed error {dvt:.3e} ft/s");
-    for i in 0..13 {
-        eprintln!("  state {i}: {:.3e}", (row.x[i] - x_ref[i]).abs());
+    for (i, (a, b)) in row.x.iter().zip(&x_ref).enumerate() {
+        eprintln!("  state {i}: {:.3e}", (a - b).abs());
     }
-    for i in 0..3 {
-        eprintln!(
-            "  integrator {i}: {:.3e}",
-            (row.integrators[i] - x_ref[13 + i]).abs()
-        );
+    for (i, (a, b)) in row.integrators.iter().zip(&x_ref[13..]).enumerate() {
+        eprintln!("  integrator {i}: {:.3e}", (a - b).abs());
     }
     assert!(dpos < 0.5, "position error {dpos} ft");
     assert!(dvt < 0.01, "airspeed error {dvt} ft/s");
