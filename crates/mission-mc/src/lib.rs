@@ -10,4 +10,6 @@
 pub mod integrate;
 pub mod mission;
 pub mod sim;
+pub mod envelope;
+pub mod plot;
 pub mod sweep;

@@ -18,6 +18,8 @@ mod design_cmd;
 mod rcp_cmd;
 mod sweep_cmd;
 mod merge_cmd;
+mod envelope_cmd;
+mod report_cmd;
 
 /// How the C2 link's latency and loss change the chance that a remotely
 /// piloted aircraft completes its mission.
@@ -37,10 +39,18 @@ enum Command {
     Trim(design_cmd::TrimArgs),
     /// The benchmark's LQR inner-loop design at a trim point and weights.
     Lqr(design_cmd::LqrArgs),
-    /// Monte Carlo sweep over (P_A, eps) into Parquet chunks and a manifest (resumable, shardable, bit-identical on any thread count).
+    /// Monte Carlo sweep over (P_A, eps) into Parquet chunks and a manifest
+    /// (resumable, shardable, bit-identical on any thread count).
     Sweep(sweep_cmd::SweepArgs),
     /// Combine the shards of a sweep (`rpas sweep --shard K/M`) into one.
     Merge(merge_cmd::MergeArgs),
+    /// Envelopes of a sweep: success and completion-time histograms with
+    /// Wilson intervals, communicability, maximum tolerable latency; CSV,
+    /// JSON and figures.
+    Envelope(envelope_cmd::EnvelopeArgs),
+    /// Sweep, envelopes and figures of remote-pilot and remote-autopilot on
+    /// the same samples, into a folder with an index.html.
+    Report(report_cmd::ReportArgs),
 }
 
 fn main() -> ExitCode {
@@ -51,6 +61,8 @@ fn main() -> ExitCode {
         Command::Lqr(args) => design_cmd::run_lqr(&args),
         Command::Sweep(args) => sweep_cmd::run_cmd(&args),
         Command::Merge(args) => merge_cmd::run(&args),
+        Command::Envelope(args) => envelope_cmd::run(&args),
+        Command::Report(args) => report_cmd::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

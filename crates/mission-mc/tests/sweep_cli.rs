@@ -214,3 +214,47 @@ fn bad_flags_exit_2_and_name_the_flag() {
         assert!(stderr.contains(name), "{flags:?}: {stderr}");
     }
 }
+
+#[test]
+fn report_writes_an_index_with_every_figure_and_the_test_double_warning() {
+    let dir = scratch("report");
+    let out = rpas(&[
+        "report",
+        "--runner",
+        "synthetic",
+        "--samples",
+        "600",
+        "--resolutions",
+        "10",
+        "--quiet",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    assert!(html.contains("SYNTHETIC TEST DOUBLE"));
+    assert!(html.contains("remote-pilot") && html.contains("remote-autopilot"));
+    for fig in [
+        "envelope-remote-pilot/success-10x10.png",
+        "envelope-remote-autopilot/time-10x10.png",
+        "envelope-remote-pilot/communicability.png",
+        "envelope-remote-pilot/max-latency.png",
+        "difference-10x10.png",
+    ] {
+        assert!(html.contains(fig), "{fig}");
+        assert!(dir.join(fig).exists(), "{fig}");
+    }
+    // The default runner is the simulator, which is refused until wired.
+    let out = rpas(&[
+        "report",
+        "--samples",
+        "10",
+        "--out",
+        scratch("report-sim").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}

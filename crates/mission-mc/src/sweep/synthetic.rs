@@ -70,11 +70,11 @@ pub struct SyntheticRunner {
 
 impl SyntheticRunner {
     /// The invented success probability:
-    /// `P_A^8 / (1 + (eps / eps_half)^6)`.
+    /// `max(0, 1 - 3 (1 - P_A)^2) / (1 + (eps / eps_half)^6)`.
     #[must_use]
     pub fn success_probability(&self, p_a: f64, eps_s: f64) -> f64 {
         let x = eps_s / self.settings.eps_half_s;
-        p_a.powi(8) / (1.0 + x.powi(6))
+        (1.0 - 3.0 * (1.0 - p_a).powi(2)).max(0.0) / (1.0 + x.powi(6))
     }
 }
 
