@@ -48,6 +48,10 @@ pub mod cl_idx {
     pub const INT_E_PS: usize = 14;
     /// Integral of the `(Ny + r) - Ny_r_ref` error, (g + rad/s) s.
     pub const INT_E_NYR: usize = 15;
+    /// Short names of the integrator states, in order (the aircraft states
+    /// are named by [`f16_dynamics::idx::STATE_NAMES`]).
+    pub const INTEGRATOR_NAMES: [&str; super::NUM_INTEGRATORS] =
+        ["int_e_nz", "int_e_ps", "int_e_nyr"];
 }
 
 /// The references the autopilot sends to the inner loop.

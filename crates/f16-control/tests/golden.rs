@@ -35,24 +35,15 @@ fn num(row: &HashMap<String, String>, key: &str) -> f64 {
     row[key].parse().unwrap_or_else(|e| panic!("{key}: {e}"))
 }
 
-const STATES: [&str; 16] = [
-    "vt_ftps",
-    "alpha_rad",
-    "beta_rad",
-    "phi_rad",
-    "theta_rad",
-    "psi_rad",
-    "p_radps",
-    "q_radps",
-    "r_radps",
-    "north_ft",
-    "east_ft",
-    "alt_ft",
-    "power",
-    "int_e_nz",
-    "int_e_ps",
-    "int_e_nyr",
-];
+/// Column names of the 16 closed-loop states.
+fn state_name(k: usize) -> &'static str {
+    f16_dynamics::idx::STATE_NAMES
+        .iter()
+        .chain(&f16_control::lowlevel::cl_idx::INTEGRATOR_NAMES)
+        .nth(k)
+        .copied()
+        .unwrap()
+}
 const DERIVS: [&str; 16] = [
     "d_vt",
     "d_alpha",
@@ -98,7 +89,7 @@ fn closed_loop_derivative_matches_the_reference() {
             "stevens" => F16::with_aero(AeroModel::Stevens),
             other => panic!("unknown model {other}"),
         };
-        let x: [f64; 16] = std::array::from_fn(|k| num(row, STATES[k]));
+        let x: [f64; 16] = std::array::from_fn(|k| num(row, state_name(k)));
         let out = ctrl.closed_loop(&model, &x, &refs(row));
         for (k, name) in DERIVS.iter().enumerate() {
             let want = num(row, name);
@@ -145,7 +136,7 @@ fn waypoint_autopilot_matches_the_reference() {
     for (i, row) in data.iter().enumerate() {
         let index: usize = row["waypoint_index"].parse().unwrap();
         ap.set_target(index, 0.0);
-        let x: [f64; 13] = std::array::from_fn(|k| num(row, STATES[k]));
+        let x: [f64; 13] = std::array::from_fn(|k| num(row, state_name(k)));
         let r = ap.references(&x);
         for (name, got) in [
             ("nz_ref", r.nz_g),

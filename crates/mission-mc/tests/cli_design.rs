@@ -1,23 +1,8 @@
 //! End-to-end tests of `rpas trim` and `rpas lqr`.
 
-use std::process::{Command, Output};
+mod common;
 
-fn rpas(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rpas"))
-        .args(args)
-        .output()
-        .expect("the rpas binary runs")
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = rpas(args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is one JSON object")
-}
+use common::{assert_bad, json};
 
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
@@ -77,16 +62,6 @@ fn lqr_weights_change_the_design() {
     ]);
     let k0 = v["k_long"][0][0].as_f64().unwrap();
     assert!(rel(k0, -156.88) > 0.05, "weights had no effect: {k0}");
-}
-
-fn assert_bad(args: &[&str], needle: &str) {
-    let out = rpas(args);
-    assert_eq!(out.status.code(), Some(2), "args {args:?}");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains(needle),
-        "stderr for {args:?} lacks {needle:?}: {err}"
-    );
 }
 
 #[test]

@@ -1,27 +1,12 @@
 //! End-to-end tests of `rpas rcp`: the printed numbers equal the library's
 //! closed forms, and bad flags exit with code 2 and name the flag.
 
-use std::process::{Command, Output};
+mod common;
+
+use common::{assert_bad, json, rpas};
 
 use approx::assert_relative_eq;
 use rcp_metrics::{LinkRates, Seconds};
-
-fn rpas(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rpas"))
-        .args(args)
-        .output()
-        .expect("the rpas binary runs")
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = rpas(args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("stdout is one JSON object")
-}
 
 const ISSUE_EXAMPLE: [&str; 10] = [
     "rcp",
@@ -110,16 +95,6 @@ fn text_output_has_the_compliance_table() {
     );
     assert!(text.contains("RCP 240/D"), "{text}");
     assert!(text.contains("does not comply"), "{text}");
-}
-
-fn assert_bad(args: &[&str], needle: &str) {
-    let out = rpas(args);
-    assert_eq!(out.status.code(), Some(2), "args {args:?}");
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        err.contains(needle),
-        "stderr for {args:?} lacks {needle:?}: {err}"
-    );
 }
 
 #[test]
