@@ -4,6 +4,8 @@
 //! - `rpas rcp`: the closed-form Required Communication Performance metrics
 //!   of a two-state Markov C2 link and a compliance table against an RCP
 //!   specification.
+//! - `rpas fly`: fly one mission with the link in the loop; `rpas
+//!   missions`: list the mission presets.
 //! - `rpas trim`, `rpas lqr`: trim of the F-16 and the LQR inner-loop
 //!   design.
 //!
@@ -15,11 +17,14 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod design_cmd;
+mod fly_cmd;
+mod missions_cmd;
 mod rcp_cmd;
 mod sweep_cmd;
 mod merge_cmd;
 mod envelope_cmd;
 mod report_cmd;
+mod sim_args;
 
 /// How the C2 link's latency and loss change the chance that a remotely
 /// piloted aircraft completes its mission.
@@ -35,6 +40,10 @@ enum Command {
     /// Closed-form RCP metrics of a two-state Markov link: availability,
     /// continuity, communicability, transaction time and RCP compliance.
     Rcp(rcp_cmd::RcpArgs),
+    /// Fly one mission with the C2 link in the loop and print the outcome.
+    Fly(fly_cmd::FlyArgs),
+    /// List the built-in mission presets.
+    Missions(missions_cmd::MissionsArgs),
     /// Steady-flight trim of the F-16 (level, climb, turn or pull-up).
     Trim(design_cmd::TrimArgs),
     /// The benchmark's LQR inner-loop design at a trim point and weights.
@@ -57,6 +66,8 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Rcp(args) => rcp_cmd::run(&args),
+        Command::Fly(args) => fly_cmd::run(&args),
+        Command::Missions(args) => missions_cmd::run(&args),
         Command::Trim(args) => design_cmd::run_trim(&args),
         Command::Lqr(args) => design_cmd::run_lqr(&args),
         Command::Sweep(args) => sweep_cmd::run_cmd(&args),

@@ -1,0 +1,254 @@
+//! `rpas fly`: fly one mission with the C2 link in the loop.
+
+use std::io::Write;
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use mission_mc::mission::{Mission, parse_arrival, parse_autonomy, parse_lost_link};
+use mission_mc::sim::{CaptureCheck, RunSummary, SimSettings, Simulator, Trajectory};
+use rcp_metrics::{LinkFamily, Rate};
+use serde_json::json;
+
+/// Flags of `rpas fly`.
+#[derive(Debug, Args)]
+pub(crate) struct FlyArgs {
+    /// A preset (`rpas missions` lists them) or a mission TOML file.
+    #[arg(long, value_name = "NAME|FILE", default_value = "paper-s1")]
+    mission: String,
+
+    /// Link availability P_A in [0, 1].
+    #[arg(
+        long,
+        value_name = "P_A",
+        default_value_t = 1.0,
+        allow_hyphen_values = true
+    )]
+    availability: f64,
+
+    /// One-way latency eps in seconds, both ways (control delay 2 eps), in
+    /// [0, 10].
+    #[arg(
+        long,
+        value_name = "SECONDS",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
+    latency: f64,
+
+    /// Uplink latency in seconds (overrides --latency for the uplink).
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    uplink_latency: Option<f64>,
+
+    /// Downlink latency in seconds (overrides --latency for the downlink).
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    downlink_latency: Option<f64>,
+
+    /// Master seed of the link trace.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+
+    /// Monte Carlo sample index (the link trace is that of sample INDEX of
+    /// the sweep seeded --seed).
+    #[arg(long, value_name = "INDEX", default_value_t = 0)]
+    sample: u64,
+
+    /// Cycle rate lambda_on + lambda_off in 1/s (the paper: 1).
+    #[arg(
+        long,
+        value_name = "PER_S",
+        conflicts_with = "mean_outage_s",
+        allow_hyphen_values = true
+    )]
+    cycle_rate: Option<f64>,
+
+    /// Mean outage duration 1 / lambda_on in seconds, instead of the cycle
+    /// rate.
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    mean_outage_s: Option<f64>,
+
+    /// Autonomy split: remote-pilot, remote-autopilot or onboard (default:
+    /// the mission's).
+    #[arg(long, value_name = "SPLIT")]
+    autonomy: Option<String>,
+
+    /// Lost-link policy: zero-commands, hold-last or level-hold (default:
+    /// the mission's).
+    #[arg(long, value_name = "POLICY")]
+    lost_link: Option<String>,
+
+    /// Which instants must be on: paper (at application) or packet (at
+    /// downlink and uplink) (default: the mission's).
+    #[arg(long, value_name = "RULE")]
+    arrival: Option<String>,
+
+    /// Benchmark-compatible settings: `aerobench` (on board, capture on the
+    /// 1/30 s grid, 5 s flown after the last capture).
+    #[arg(long, value_name = "NAME")]
+    compat: Option<String>,
+
+    /// Print one JSON object.
+    #[arg(long)]
+    json: bool,
+
+    /// Write the trajectory to this CSV file.
+    #[arg(long, value_name = "FILE")]
+    trajectory: Option<String>,
+
+    /// Output rate of the trajectory, Hz.
+    #[arg(long, value_name = "HZ", default_value_t = 30.0)]
+    rate: f64,
+}
+
+fn settings(args: &FlyArgs, mission: &Mission) -> Result<SimSettings> {
+    let mut s = match args.compat.as_deref() {
+        None => mission.default_settings(),
+        Some("aerobench") => SimSettings::aerobench(),
+        Some(other) => bail!("--compat must be `aerobench`, got {other:?}"),
+    };
+    if let Some(a) = &args.autonomy {
+        s.autonomy = parse_autonomy("--autonomy", a)?;
+    }
+    if let Some(p) = &args.lost_link {
+        s.lost_link = parse_lost_link("--lost-link", p)?;
+    }
+    if let Some(r) = &args.arrival {
+        s.arrival = parse_arrival("--arrival", r)?;
+    }
+    if let Some(nu) = args.cycle_rate {
+        let rate = Rate::new_named("--cycle-rate", nu)?;
+        s.link_family = LinkFamily::CycleRate(rate);
+    }
+    if let Some(m) = args.mean_outage_s {
+        s.link_family = LinkFamily::mean_outage(m).context("--mean-outage-s")?;
+    }
+    Ok(s)
+}
+
+fn write_csv(path: &str, traj: &Trajectory) -> Result<()> {
+    if !path.ends_with(".csv") {
+        bail!("--trajectory: only .csv files are supported, got {path:?}");
+    }
+    let f = std::fs::File::create(path).with_context(|| format!("cannot create {path}"))?;
+    let mut w = std::io::BufWriter::new(f);
+    writeln!(
+        w,
+        "t_s,vt_ft_s,alpha_rad,beta_rad,phi_rad,theta_rad,psi_rad,p_rad_s,q_rad_s,r_rad_s,\
+         north_ft,east_ft,altitude_ft,power,int_e_nz,int_e_ps,int_e_nyr,nz_ref_g,ps_ref_rad_s,\
+         nyr_ref,throttle_ref,throttle,elevator_deg,aileron_deg,rudder_deg,link_on,target_waypoint"
+    )?;
+    for r in &traj.rows {
+        write!(w, "{}", r.t_s)?;
+        for v in
+            r.x.iter()
+                .chain(&r.integrators)
+                .chain(&r.references)
+                .chain(&r.control)
+        {
+            write!(w, ",{v}")?;
+        }
+        writeln!(w, ",{},{}", u8::from(r.link_on), r.target)?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+pub(crate) fn run(args: &FlyArgs) -> Result<()> {
+    let mission = Mission::load(&args.mission)?;
+    let settings = settings(args, &mission)?;
+    if !(args.rate > 0.0 && args.rate <= 10_000.0) {
+        bail!("--rate must be in (0, 10000] Hz, got {}", args.rate);
+    }
+    let mut sim = Simulator::new(&mission, settings)?;
+    if !(0.0..=1.0).contains(&args.availability) {
+        bail!(
+            "--availability must be in [0, 1], got {}",
+            args.availability
+        );
+    }
+    let rates = settings
+        .link_family
+        .with_availability(args.availability)
+        .context("--availability")?;
+    let link = commlink::MarkovLink::new(rates, commlink::StartState::On);
+    let up = args.uplink_latency.unwrap_or(args.latency);
+    let down = args.downlink_latency.unwrap_or(args.latency);
+    for (flag, v) in [
+        ("--latency", args.latency),
+        ("--uplink-latency", up),
+        ("--downlink-latency", down),
+    ] {
+        if !(0.0..=10.0).contains(&v) {
+            bail!("{flag} must be in [0, 10] s, got {v}");
+        }
+    }
+    let mut traj = args.trajectory.as_ref().map(|_| Trajectory::new(args.rate));
+    let s: RunSummary = sim.fly_link(&link, up, down, args.seed, args.sample, traj.as_mut())?;
+    if let (Some(path), Some(t)) = (&args.trajectory, &traj) {
+        write_csv(path, t)?;
+    }
+    let config = format!(
+        "{} / {} / {} rule / continuous station{}",
+        settings.autonomy.name(),
+        settings.lost_link.name(),
+        settings.arrival.name(),
+        match settings.capture {
+            CaptureCheck::Exact => String::new(),
+            CaptureCheck::Grid { rate_hz } => format!(" / capture on a {rate_hz} Hz grid"),
+        }
+    );
+    let times = sim.waypoint_times_s();
+    if args.json {
+        let v = json!({
+            "mission": mission.name,
+            "configuration": config,
+            "autonomy": settings.autonomy.name(),
+            "lost_link": settings.lost_link.name(),
+            "arrival": settings.arrival.name(),
+            "availability": args.availability,
+            "uplink_latency_s": up,
+            "downlink_latency_s": down,
+            "seed": args.seed,
+            "sample": args.sample,
+            "success": s.outcome.is_success(),
+            "completion_time_s": s.outcome.completion_time_s(),
+            "failure_reason": s.outcome.failure_reason().map(|r| r.name()),
+            "failure_detail": s.outcome.failure_reason().map(|r| r.to_string()),
+            "failure_time_s": match s.outcome {
+                mission_mc::sim::Outcome::Failure { time_s, .. } => Some(time_s),
+                mission_mc::sim::Outcome::Success { .. } => None,
+            },
+            "waypoint_times_s": times,
+            "link_on_fraction": s.link_on_fraction,
+            "closest_miss_ft": if s.closest_miss_ft.is_finite() { Some(s.closest_miss_ft) } else { None },
+            "steps": s.steps_accepted,
+        });
+        println!("{v}");
+    } else {
+        println!("mission        {} ({})", mission.name, mission.description);
+        println!("configuration  {config}");
+        println!(
+            "link           P_A = {}, eps up {up} s, eps down {down} s, seed {} sample {}",
+            args.availability, args.seed, args.sample
+        );
+        match s.outcome {
+            mission_mc::sim::Outcome::Success { completion_time_s } => {
+                println!("outcome        success, completed at {completion_time_s:.3} s");
+            }
+            mission_mc::sim::Outcome::Failure { reason, time_s } => {
+                println!("outcome        failure at {time_s:.3} s: {reason}");
+            }
+        }
+        let list: Vec<String> = times.iter().map(|t| format!("{t:.3}")).collect();
+        println!(
+            "waypoints      {}/{} captured at [{}] s",
+            times.len(),
+            mission.waypoints.len(),
+            list.join(", ")
+        );
+        println!(
+            "link on        {:.1} % of the flight",
+            100.0 * s.link_on_fraction
+        );
+    }
+    Ok(())
+}
