@@ -1,0 +1,96 @@
+//! Convergence: tightening the Dormand-Prince tolerance tenfold changes
+//! completion times by less than 1 ms and never flips an outcome, except for
+//! borderline runs, which are counted and reported.
+//!
+//! The test set: `(P_A, eps)` drawn uniformly from the paper's ranges
+//! `[0.5, 1] x [0, 0.1]` with a fixed seed, flown on `paper-s1` and
+//! `paper-s2` in the paper's configuration (remote pilot, zero commands) and
+//! with the remote autopilot. Debug builds fly fewer samples
+//! (`cfg!(debug_assertions)`: 25 per configuration, 200 flights),
+//! release builds 150 per configuration (1200 flights).
+
+use mission_mc::integrate::Method;
+use mission_mc::mission::Mission;
+use mission_mc::sim::{Autonomy, RunSummary, SimSettings, Simulator};
+use rand::RngExt;
+
+/// Borderline: the closest approach to the missed waypoint within 1 ft of
+/// the capture range, a capture at a closing speed below 20 ft/s (a graze:
+/// a 1e-3 ft change of the track moves the capture by more than 1e-4 s...
+/// and much more as the speed goes to 0), or a completion within 1 s of the
+/// time limit.
+fn borderline(a: &RunSummary, b: &RunSummary, range_ft: f64, limit_s: f64) -> bool {
+    let near_range = |s: &RunSummary| (s.closest_miss_ft - range_ft).abs() < 1.0;
+    let graze = |s: &RunSummary| s.min_capture_closing_speed_ftps < 20.0;
+    let late = |s: &RunSummary| {
+        s.outcome
+            .completion_time_s()
+            .is_some_and(|t| t > limit_s - 1.0)
+    };
+    near_range(a) || near_range(b) || graze(a) || graze(b) || late(a) || late(b)
+}
+
+#[test]
+fn tightening_the_tolerance_tenfold_converges() {
+    let n = if cfg!(debug_assertions) { 25 } else { 150 };
+    let mut rng = commlink::substream_rng(2024, 0, commlink::Substream::custom(4).unwrap());
+    let mut report = Vec::new();
+    for name in ["paper-s1", "paper-s2"] {
+        let mission = Mission::preset(name).unwrap();
+        for autonomy in [Autonomy::RemotePilot, Autonomy::RemoteAutopilot] {
+            let base = SimSettings {
+                autonomy,
+                ..mission.default_settings()
+            };
+            let tight = SimSettings {
+                method: Method::Dopri5 {
+                    rtol: 1e-9,
+                    atol: 1e-9,
+                    h_max_s: 0.5,
+                },
+                ..base
+            };
+            let mut a_sim = Simulator::new(&mission, base).unwrap();
+            let mut b_sim = Simulator::new(&mission, tight).unwrap();
+            let (mut worst_ms, mut borderline_n, mut bad) = (0.0_f64, 0, Vec::new());
+            let mut successes = 0;
+            for i in 0..n {
+                let p_a: f64 = rng.random_range(0.5..=1.0);
+                let eps: f64 = rng.random_range(0.0..=0.1);
+                let a = a_sim.fly(p_a, eps, 11, i).unwrap();
+                let b = b_sim.fly(p_a, eps, 11, i).unwrap();
+                let same = a.outcome.is_success() == b.outcome.is_success();
+                let dt_ms = match (a.outcome.completion_time_s(), b.outcome.completion_time_s()) {
+                    (Some(x), Some(y)) => 1e3 * (x - y).abs(),
+                    _ => 0.0,
+                };
+                successes += usize::from(a.outcome.is_success());
+                if same && dt_ms < 1.0 {
+                    worst_ms = worst_ms.max(dt_ms);
+                } else if borderline(&a, &b, mission.capture_range_ft, mission.time_limit_s) {
+                    borderline_n += 1;
+                } else {
+                    bad.push((
+                        p_a,
+                        eps,
+                        a.outcome,
+                        b.outcome,
+                        a.closest_miss_ft,
+                        b.closest_miss_ft,
+                    ));
+                }
+            }
+            report.push(format!(
+                "{name} {autonomy:?}: {n} runs, {successes} successes, worst |dt| {worst_ms:.4} ms \
+                 over the converged runs, {borderline_n} borderline, {} unexplained",
+                bad.len()
+            ));
+            for b in &bad {
+                report.push(format!("  unexplained: {b:?}"));
+            }
+        }
+    }
+    let text = report.join("\n");
+    eprintln!("{text}");
+    assert!(!text.contains("unexplained:"), "{text}");
+}
