@@ -6,9 +6,10 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use clap::Args;
 use mission_mc::envelope::EnvelopeReport;
+use mission_mc::mission::parse_autonomy;
 use mission_mc::plot::{Field, MapKind, heatmap};
 use mission_mc::sweep::{Shard, SyntheticRunnerFactory, run_sweep};
 
@@ -64,10 +65,24 @@ pub(crate) fn run(args: &ReportArgs) -> Result<()> {
                 )
                 .with_context(|| format!("sweep into {}", sweep_dir.display()))?;
             }
-            RunnerKind::Simulator => bail!(
-                "--runner simulator: the mission simulator is not wired into sweeps yet; \
-                 `--runner synthetic` runs a test double (invented outcomes, not results)"
-            ),
+            RunnerKind::Simulator => {
+                // Same samples (same seed and design), same settings; only
+                // the autonomy split differs.
+                let autonomy = parse_autonomy("split", split)?;
+                let factory = args
+                    .design
+                    .sim
+                    .factory(&args.design.mission, Some(autonomy))?;
+                run_sweep(
+                    &sweep_dir,
+                    &settings,
+                    &factory,
+                    &args.design.mission,
+                    true,
+                    &bar,
+                )
+                .with_context(|| format!("sweep into {}", sweep_dir.display()))?;
+            }
         }
         let env_dir = args.out.join(format!("envelope-{split}"));
         let (report, figs) = envelope_dir(&sweep_dir, &env_dir, &args.envelope, true, split)?;

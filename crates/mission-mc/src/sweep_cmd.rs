@@ -4,13 +4,15 @@
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use mission_mc::sweep::{
     Design, GridDesign, Progress, RunnerFactory, Shard, SweepOutcome, SweepSettings,
     SyntheticRunnerFactory, UniformDesign, run_sweep,
 };
+
+use crate::sim_args::SimArgs;
 
 /// Which sample design to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -90,6 +92,11 @@ pub(crate) struct DesignArgs {
     /// interrupt a sweep).
     #[arg(long, default_value_t = 0, hide = true)]
     pub(crate) synthetic_sleep_us: u64,
+
+    /// Simulator settings (autonomy split, lost-link policy, arrival rule,
+    /// station, latency model, link family, integrator, capture).
+    #[command(flatten)]
+    pub(crate) sim: SimArgs,
 }
 
 impl DesignArgs {
@@ -214,10 +221,10 @@ pub(crate) fn sweep_into(
             };
             run(out, settings, &factory, &design.mission, resume, progress)
         }
-        RunnerKind::Simulator => bail!(
-            "--runner simulator: the mission simulator is not wired into sweeps yet; \
-             `--runner synthetic` runs a test double (invented outcomes, not results)"
-        ),
+        RunnerKind::Simulator => {
+            let factory = design.sim.factory(&design.mission, None)?;
+            run(out, settings, &factory, &design.mission, resume, progress)
+        }
     }
 }
 

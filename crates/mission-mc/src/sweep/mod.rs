@@ -39,6 +39,7 @@ mod driver;
 mod error;
 mod manifest;
 mod merge;
+mod sim_runner;
 mod store;
 mod synthetic;
 
@@ -51,6 +52,7 @@ pub use store::{
     CHUNKS_DIR, SampleRow, chunk_file_name, read_chunk, read_sweep, read_sweep_partial,
     write_chunk_atomic,
 };
+pub use sim_runner::{LatencyModel, SimRunner, SimRunnerFactory};
 pub use synthetic::{SyntheticRunner, SyntheticRunnerFactory};
 
 /// One Monte Carlo sample: everything a [`SampleRunner`] needs to fly it.
