@@ -4,6 +4,7 @@ use commlink::{SampleRng, Substream, substream_rng};
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
+use super::SampleSpec;
 use super::error::SweepError;
 
 /// The substream (of sample `i`'s ChaCha stream) the design draws `(P_A,
@@ -191,6 +192,22 @@ impl Design {
     /// `pa-values`, `replicates`, ...) and the allowed range.
     pub fn validate(&self) -> Result<(), SweepError> {
         self.sampler().map(|_| ())
+    }
+
+    /// The [`SampleSpec`] of sample `index` of a sweep seeded `master_seed`:
+    /// exactly what the driver flies, for tools that fly samples outside a
+    /// sweep (audits, profiles, trajectory figures).
+    ///
+    /// # Errors
+    /// As [`Design::validate`].
+    pub fn spec(&self, master_seed: u64, index: u64) -> Result<SampleSpec, SweepError> {
+        let (p_a, eps_s) = self.sampler()?.draw(master_seed, index);
+        Ok(SampleSpec {
+            index,
+            p_a,
+            eps_s,
+            master_seed,
+        })
     }
 
     pub(crate) fn sampler(&self) -> Result<Sampler, SweepError> {

@@ -1,0 +1,265 @@
+//! `sweep-audit`: release-mode measurements of the simulator sweep that are
+//! too slow for debug tests (run with `cargo run --release -p mission-mc
+//! --bin sweep-audit -- MODE ...`).
+//!
+//! - `throughput --samples N --threads T`: a `paper-s1` sweep (paper design)
+//!   through the real driver into a scratch directory; prints samples/s and
+//!   the projected time of the paper's 1,124,413 samples.
+//! - `profile --samples N`: flies N samples on one thread and reports where
+//!   the time goes: right-hand-side evaluations, steps, time per evaluation,
+//!   the slowest samples.
+//! - `audit --samples N`: the accuracy audit of issue 7: every sample flown
+//!   with the default tolerance and with a tenfold tighter one; outcomes
+//!   must be equal and completion times within 1 ms, except for borderline
+//!   runs (closest approach within 1 ft of the capture range, a capture at
+//!   a closing speed below 1 ft/s, or a failure within 1 ms of the time
+//!   limit), which are counted and listed.
+
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use clap::{Parser, Subcommand};
+use mission_mc::integrate::Method;
+use mission_mc::mission::Mission;
+use mission_mc::sweep::{
+    Design, NoProgress, RunnerFactory, SampleSpec, SimRunner, SimRunnerFactory, SweepSettings,
+    run_sweep,
+};
+
+/// The paper's full sweep size.
+const PAPER_SAMPLES: f64 = 1_124_413.0;
+
+#[derive(Debug, Parser)]
+#[command(name = "sweep-audit")]
+struct Cli {
+    /// Mission preset or TOML file.
+    #[arg(long, default_value = "paper-s1", global = true)]
+    mission: String,
+    /// Master seed.
+    #[arg(long, default_value_t = 0, global = true)]
+    seed: u64,
+    /// Autonomy split (default: the mission's).
+    #[arg(long, global = true)]
+    autonomy: Option<String>,
+    #[command(subcommand)]
+    mode: Mode,
+}
+
+#[derive(Debug, Subcommand)]
+enum Mode {
+    /// Sweep throughput through the real driver.
+    Throughput {
+        /// Samples.
+        #[arg(long, default_value_t = 4000)]
+        samples: u64,
+        /// Worker threads (0: one per core).
+        #[arg(long, default_value_t = 0)]
+        threads: usize,
+        /// Samples per chunk.
+        #[arg(long, default_value_t = 64)]
+        chunk_size: u64,
+    },
+    /// Where the time goes, on one thread.
+    Profile {
+        /// Samples.
+        #[arg(long, default_value_t = 500)]
+        samples: u64,
+    },
+    /// Default tolerance vs a tenfold tighter one.
+    Audit {
+        /// Samples.
+        #[arg(long, default_value_t = 1000)]
+        samples: u64,
+        /// Tightening factor of rtol and atol.
+        #[arg(long, default_value_t = 10.0)]
+        factor: f64,
+    },
+}
+
+fn factory(cli: &Cli) -> Result<SimRunnerFactory> {
+    let mission = Mission::load(&cli.mission).context("--mission")?;
+    let mut f = SimRunnerFactory::new(mission);
+    if let Some(a) = &cli.autonomy {
+        f.settings.autonomy = mission_mc::mission::parse_autonomy("--autonomy", a)?;
+    }
+    Ok(f)
+}
+
+fn specs(seed: u64, samples: u64) -> Result<Vec<SampleSpec>> {
+    let design = Design::default();
+    (0..samples).map(|i| Ok(design.spec(seed, i)?)).collect()
+}
+
+#[allow(clippy::cast_precision_loss, reason = "counts far below 2^52")]
+fn main() -> Result<()> {
+    let cli = Cli::parse();
+    let f = factory(&cli)?;
+    match cli.mode {
+        Mode::Throughput {
+            samples,
+            threads,
+            chunk_size,
+        } => {
+            let dir = std::env::temp_dir().join(format!("sweep-audit-{}", std::process::id()));
+            let _ = std::fs::remove_dir_all(&dir);
+            let settings = SweepSettings {
+                samples,
+                master_seed: cli.seed,
+                chunk_size,
+                threads,
+                ..SweepSettings::default()
+            };
+            let out = run_sweep(&dir, &settings, &f, &cli.mission, false, &NoProgress)?;
+            std::fs::remove_dir_all(&dir)?;
+            let rate = out.samples_run as f64 / out.elapsed_s;
+            println!(
+                "throughput mission={} autonomy={} threads={} samples={} elapsed_s={:.2} samples_per_s={:.1} projected_paper_size_s={:.0} ({:.1} min)",
+                cli.mission,
+                f.settings.autonomy.name(),
+                if threads == 0 {
+                    rayon::current_num_threads()
+                } else {
+                    threads
+                },
+                out.samples_run,
+                out.elapsed_s,
+                rate,
+                PAPER_SAMPLES / rate,
+                PAPER_SAMPLES / rate / 60.0
+            );
+        }
+        Mode::Profile { samples } => {
+            let mut r: SimRunner = f.build().map_err(|e| anyhow::anyhow!("{e}"))?;
+            let specs = specs(cli.seed, samples)?;
+            let mut rows = Vec::new();
+            let t_all = Instant::now();
+            for s in &specs {
+                let t0 = Instant::now();
+                let sum = r.fly_summary(s)?;
+                rows.push((t0.elapsed().as_secs_f64(), *s, sum));
+            }
+            let total_s = t_all.elapsed().as_secs_f64();
+            let evals: u64 = rows.iter().map(|x| x.2.rhs_evaluations).sum();
+            let acc: u64 = rows.iter().map(|x| x.2.steps_accepted).sum();
+            let rej: u64 = rows.iter().map(|x| x.2.steps_rejected).sum();
+            let succ = rows.iter().filter(|x| x.2.outcome.is_success()).count();
+            let sim_time: f64 = rows
+                .iter()
+                .map(|x| match x.2.outcome {
+                    mission_mc::sim::Outcome::Success { completion_time_s } => completion_time_s,
+                    mission_mc::sim::Outcome::Failure { time_s, .. } => time_s,
+                })
+                .sum();
+            println!(
+                "profile mission={} autonomy={} samples={samples} successes={succ} wall_s={total_s:.3} samples_per_s_1thread={:.1}",
+                cli.mission,
+                f.settings.autonomy.name(),
+                samples as f64 / total_s
+            );
+            println!(
+                "  rhs_evals={evals} ({:.0}/sample) steps_accepted={acc} ({:.0}/sample) rejected={rej} simulated_s={sim_time:.0} ({:.1}/sample) ns_per_rhs_eval={:.0} evals_per_simulated_s={:.0}",
+                evals as f64 / samples as f64,
+                acc as f64 / samples as f64,
+                sim_time / samples as f64,
+                1e9 * total_s / evals as f64,
+                evals as f64 / sim_time
+            );
+            rows.sort_by(|a, b| b.0.total_cmp(&a.0));
+            let top: f64 = rows
+                .iter()
+                .take(rows.len() / 100 + 1)
+                .map(|x| x.0)
+                .sum();
+            println!(
+                "  slowest 1% of samples take {:.1}% of the time; slowest:",
+                100.0 * top / total_s
+            );
+            for (t, s, sum) in rows.iter().take(8) {
+                println!(
+                    "    i={} P_A={:.3} eps={:.3} wall_ms={:.1} evals={} accepted={} rejected={} outcome={:?}",
+                    s.index,
+                    s.p_a,
+                    s.eps_s,
+                    1e3 * t,
+                    sum.rhs_evaluations,
+                    sum.steps_accepted,
+                    sum.steps_rejected,
+                    sum.outcome
+                );
+            }
+        }
+        Mode::Audit { samples, factor } => {
+            let mut tight = f.clone();
+            tight.settings.method = match f.settings.method {
+                Method::Dopri5 {
+                    rtol,
+                    atol,
+                    h_max_s,
+                } => Method::Dopri5 {
+                    rtol: rtol / factor,
+                    atol: atol / factor,
+                    h_max_s,
+                },
+                Method::Rk4 { h_s } => Method::Rk4 { h_s: h_s / factor },
+            };
+            let mut a: SimRunner = f.build().map_err(|e| anyhow::anyhow!("{e}"))?;
+            let mut b: SimRunner = tight.build().map_err(|e| anyhow::anyhow!("{e}"))?;
+            let range = f.mission.capture_range_ft;
+            let limit = f.mission.time_limit_s;
+            let (mut equal, mut within, mut borderline, mut flips, mut late) = (0, 0, 0, 0, 0);
+            let mut max_dt: f64 = 0.0;
+            let mut successes = 0;
+            for s in specs(cli.seed, samples)? {
+                let x = a.fly_summary(&s)?;
+                let y = b.fly_summary(&s)?;
+                let border = |r: &mission_mc::sim::RunSummary| {
+                    (r.closest_miss_ft - range).abs() < 1.0
+                        || r.min_capture_closing_speed_ftps < 1.0
+                        || matches!(r.outcome, mission_mc::sim::Outcome::Failure { time_s, .. } if (limit - time_s).abs() < 1e-3)
+                };
+                let is_border = border(&x) || border(&y);
+                if is_border {
+                    borderline += 1;
+                }
+                let same = x.outcome.is_success() == y.outcome.is_success()
+                    && x.outcome.failure_reason().map(|r| r.name())
+                        == y.outcome.failure_reason().map(|r| r.name());
+                if same {
+                    equal += 1;
+                } else {
+                    flips += 1;
+                    println!(
+                        "  outcome differs (borderline={is_border}): i={} P_A={:.3} eps={:.3} default={:?} tight={:?}",
+                        s.index, s.p_a, s.eps_s, x.outcome, y.outcome
+                    );
+                }
+                if let (Some(ta), Some(tb)) =
+                    (x.outcome.completion_time_s(), y.outcome.completion_time_s())
+                {
+                    successes += 1;
+                    let d = (ta - tb).abs();
+                    max_dt = max_dt.max(d);
+                    if d <= 1e-3 {
+                        within += 1;
+                    } else {
+                        late += 1;
+                        println!(
+                            "  completion differs by {:.3} ms (borderline={is_border}): i={} P_A={:.3} eps={:.3}",
+                            1e3 * d,
+                            s.index,
+                            s.p_a,
+                            s.eps_s
+                        );
+                    }
+                }
+            }
+            println!(
+                "audit mission={} autonomy={} samples={samples} tighter_by={factor}: outcomes_equal={equal} outcome_flips={flips} both_successful={successes} completion_within_1ms={within} completion_beyond_1ms={late} max_completion_diff_ms={:.6} borderline_runs={borderline}",
+                cli.mission,
+                f.settings.autonomy.name(),
+                1e3 * max_dt
+            );
+        }
+    }
+    Ok(())
+}
