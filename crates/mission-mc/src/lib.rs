@@ -35,9 +35,9 @@
 #![deny(missing_docs)]
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
+pub mod envelope;
 pub mod integrate;
 pub mod mission;
-pub mod sim;
-pub mod envelope;
 pub mod plot;
+pub mod sim;
 pub mod sweep;

@@ -17,14 +17,14 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod design_cmd;
+mod envelope_cmd;
 mod fly_cmd;
+mod merge_cmd;
 mod missions_cmd;
 mod rcp_cmd;
-mod sweep_cmd;
-mod merge_cmd;
-mod envelope_cmd;
 mod report_cmd;
 mod sim_args;
+mod sweep_cmd;
 
 /// How the C2 link's latency and loss change the chance that a remotely
 /// piloted aircraft completes its mission.
