@@ -8,10 +8,14 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use clap::Args;
+use f16_dynamics::idx;
 use mission_mc::envelope::EnvelopeReport;
 use mission_mc::mission::parse_autonomy;
-use mission_mc::plot::{Field, MapKind, heatmap};
-use mission_mc::sweep::{Shard, SyntheticRunnerFactory, run_sweep};
+use mission_mc::plot::{Field, MapKind, Track, heatmap, track_figure};
+use mission_mc::sim::Outcome;
+use mission_mc::sweep::{
+    RunnerFactory, SampleSpec, Shard, SimRunnerFactory, SyntheticRunnerFactory, run_sweep,
+};
 
 use crate::envelope_cmd::{EnvelopeFlags, Figure, TEST_DOUBLE_NOTE, envelope_dir};
 use crate::sweep_cmd::{Bar, DesignArgs, RunnerKind};
@@ -22,7 +26,7 @@ pub(crate) struct ReportArgs {
     #[command(flatten)]
     design: DesignArgs,
     /// Samples per configuration (the paper: 1124413).
-    #[arg(long, default_value_t = 20_000)]
+    #[arg(long, default_value_t = 5_000)]
     samples: u64,
     /// Output folder (index.html, sweeps, envelopes, figures). An existing
     /// folder of the same report is resumed.
@@ -114,10 +118,16 @@ pub(crate) fn run(args: &ReportArgs) -> Result<()> {
             });
         }
     }
+    let traj_figs = if args.design.runner == RunnerKind::Simulator {
+        trajectory_figures(args)?
+    } else {
+        Vec::new()
+    };
     let html = index_html(
         &args.out,
         &results,
         &diff_figs,
+        &traj_figs,
         started.elapsed().as_secs_f64(),
     );
     let index = args.out.join("index.html");
@@ -129,6 +139,105 @@ pub(crate) fn run(args: &ReportArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// Flies `(P_A, eps)` pairs (sample 0 of the report's seed) with the
+/// report's simulator settings and `autonomy`, as tracks.
+fn fly_tracks(
+    args: &ReportArgs,
+    autonomy: &str,
+    pairs: &[(f64, f64)],
+) -> Result<(SimRunnerFactory, Vec<Track>)> {
+    let mut factory = args.design.sim.factory(
+        &args.design.mission,
+        Some(parse_autonomy("split", autonomy)?),
+    )?;
+    factory.min_altitude_rate_hz = 10.0;
+    let mut runner = factory.build().map_err(|e| anyhow::anyhow!("{e}"))?;
+    let mut tracks = Vec::new();
+    for &(p_a, eps_s) in pairs {
+        let spec = SampleSpec {
+            index: 0,
+            p_a,
+            eps_s,
+            master_seed: args.design.seed,
+        };
+        let sum = runner.fly_summary(&spec)?;
+        let outcome = match sum.outcome {
+            Outcome::Success { completion_time_s } => {
+                format!("success at {completion_time_s:.2} s")
+            }
+            Outcome::Failure { reason, time_s } => {
+                format!("{} at {time_s:.1} s", reason.name())
+            }
+        };
+        let points = runner
+            .trajectory()
+            .rows
+            .iter()
+            .map(|r| (r.t_s, r.x[idx::EAST], r.x[idx::NORTH], r.x[idx::ALT]))
+            .collect();
+        tracks.push(Track {
+            label: format!("P_A = {p_a}, eps = {eps_s:.3} s: {outcome}"),
+            success: sum.outcome.is_success(),
+            points,
+        });
+    }
+    Ok((factory, tracks))
+}
+
+/// A trajectory figure: split, file stem, `(P_A, eps)` pairs, caption.
+type TrackJob<'a> = (&'a str, &'a str, &'a [(f64, f64)], String);
+
+/// Example trajectories of both splits and the latency-blockage strip
+/// (`P_A = 1`, eps 0.062..0.067 s, the paper's figure).
+fn trajectory_figures(args: &ReportArgs) -> Result<Vec<Figure>> {
+    let mut figs = Vec::new();
+    let examples = [(1.0, 0.0), (1.0, 0.04), (0.95, 0.02), (0.9, 0.05)];
+    let strip: Vec<(f64, f64)> = (62..=67).map(|k| (1.0, f64::from(k) / 1000.0)).collect();
+    let jobs: [TrackJob<'_>; 3] = [
+        (
+            "remote-pilot",
+            "trajectories-remote-pilot",
+            &examples,
+            "Example trajectories, remote-pilot (sample 0's link trace).".to_string(),
+        ),
+        (
+            "remote-autopilot",
+            "trajectories-remote-autopilot",
+            &examples,
+            "Example trajectories, remote-autopilot (same link traces).".to_string(),
+        ),
+        (
+            "remote-pilot",
+            "blockage-strip",
+            &strip,
+            "Latency-blockage strip: remote-pilot at P_A = 1, eps = 0.062..0.067 s (the paper's figure), outcomes marked.".to_string(),
+        ),
+    ];
+    for (split, name, pairs, caption) in jobs {
+        let (factory, tracks) = fly_tracks(args, split, pairs)?;
+        let wps: Vec<(f64, f64, f64)> = factory
+            .mission
+            .waypoints
+            .iter()
+            .map(|w| (w.east_ft, w.north_ft, w.alt_ft))
+            .collect();
+        let title = format!("{}: {caption}", factory.mission.name);
+        let p = track_figure(
+            &args.out.join(name),
+            &title,
+            &wps,
+            factory.mission.capture_range_ft,
+            &tracks,
+            "",
+        )?;
+        figs.push(Figure {
+            png: p[0].clone(),
+            caption,
+        });
+    }
+    Ok(figs)
 }
 
 fn rel(out: &Path, p: &Path) -> String {
@@ -150,6 +259,7 @@ fn index_html(
     out: &Path,
     results: &[(&str, EnvelopeReport, Vec<Figure>)],
     diffs: &[Figure],
+    trajectories: &[Figure],
     total_s: f64,
 ) -> String {
     let mut h = String::new();
@@ -218,6 +328,17 @@ fn index_html(
     }
     h.push_str("<h2>Difference maps</h2>");
     for f in diffs {
+        let _ = write!(
+            h,
+            "<figure><img src=\"{}\"><figcaption>{}</figcaption></figure>",
+            rel(out, &f.png),
+            f.caption
+        );
+    }
+    if !trajectories.is_empty() {
+        h.push_str("<h2>Trajectories</h2>");
+    }
+    for f in trajectories {
         let _ = write!(
             h,
             "<figure><img src=\"{}\"><figcaption>{}</figcaption></figure>",

@@ -65,6 +65,20 @@ enum Mode {
         #[arg(long, default_value_t = 500)]
         samples: u64,
     },
+    /// Latency blockage: outcomes at `P_A = 1` on an eps grid, with the
+    /// default settings and with the step halved (tolerances / 32 for the
+    /// 5th-order Dormand-Prince, and `h_max` halved).
+    Blockage {
+        /// Lowest eps, s.
+        #[arg(long, default_value_t = 0.0)]
+        eps_min: f64,
+        /// Highest eps, s.
+        #[arg(long, default_value_t = 0.1)]
+        eps_max: f64,
+        /// Grid step, s.
+        #[arg(long, default_value_t = 0.001)]
+        eps_step: f64,
+    },
     /// Default tolerance vs a tenfold tighter one.
     Audit {
         /// Samples.
@@ -185,6 +199,68 @@ fn main() -> Result<()> {
                     sum.steps_accepted,
                     sum.steps_rejected,
                     sum.outcome
+                );
+            }
+        }
+        Mode::Blockage {
+            eps_min,
+            eps_max,
+            eps_step,
+        } => {
+            let mut half = f.clone();
+            half.settings.method = match f.settings.method {
+                Method::Dopri5 {
+                    rtol,
+                    atol,
+                    h_max_s,
+                } => Method::Dopri5 {
+                    rtol: rtol / 32.0,
+                    atol: atol / 32.0,
+                    h_max_s: 0.5 * h_max_s,
+                },
+                Method::Rk4 { h_s } => Method::Rk4 { h_s: 0.5 * h_s },
+            };
+            let n = ((eps_max - eps_min) / eps_step).round();
+            if !(n.is_finite() && (0.0..=100_000.0).contains(&n)) {
+                anyhow::bail!("--eps-step: the grid must have at most 100000 points");
+            }
+            #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+            let n = n as u64;
+            for (label, fac) in [("default", &f), ("half-step", &half)] {
+                let mut r: SimRunner = fac.build().map_err(|e| anyhow::anyhow!("{e}"))?;
+                let mut pattern = String::new();
+                let mut ok = Vec::new();
+                for k in 0..=n {
+                    let eps = eps_min + eps_step * k as f64;
+                    let s = SampleSpec {
+                        index: 0,
+                        p_a: 1.0,
+                        eps_s: eps,
+                        master_seed: cli.seed,
+                    };
+                    let sum = r.fly_summary(&s)?;
+                    let good = sum.outcome.is_success();
+                    pattern.push(if good { 'S' } else { '.' });
+                    ok.push((eps, good, sum.outcome));
+                }
+                // Non-monotone: a success at a larger eps than a failure.
+                let first_fail = ok.iter().position(|x| !x.1);
+                let late_successes: Vec<f64> = first_fail
+                    .map(|i| ok[i..].iter().filter(|x| x.1).map(|x| x.0).collect())
+                    .unwrap_or_default();
+                println!(
+                    "blockage {label} mission={} autonomy={} P_A=1 eps={eps_min}..{eps_max} step {eps_step}: {pattern}",
+                    cli.mission,
+                    fac.settings.autonomy.name()
+                );
+                println!(
+                    "  first failure at eps={:?}; successes after it: {} at eps={:?}",
+                    first_fail.map(|i| ok[i].0),
+                    late_successes.len(),
+                    late_successes
+                        .iter()
+                        .map(|e| format!("{e:.3}"))
+                        .collect::<Vec<_>>()
                 );
             }
         }

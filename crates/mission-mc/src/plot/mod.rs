@@ -2,9 +2,11 @@
 //! embedded so that nothing depends on system fonts): success-rate and
 //! completion-time heatmaps with labelled contour lines
 //! ([`marching_squares`]), difference maps, the communicability plots and
-//! the maximum-tolerable-latency plot.
+//! the maximum-tolerable-latency plot, and trajectory figures
+//! ([`track_figure`]: overhead and altitude, outcomes marked).
 
 mod contour;
+mod trajectory;
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -13,6 +15,7 @@ use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
 
 pub use contour::{Segment, marching_squares};
+pub use trajectory::{Track, track_figure};
 
 use crate::envelope::{CommRow, Histogram2d, LatencyLimitRow};
 

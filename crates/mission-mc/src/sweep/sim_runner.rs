@@ -249,6 +249,13 @@ impl SimRunner {
         )
     }
 
+    /// The last run's trajectory on the grid `t = k / min_altitude_rate_hz`
+    /// (the aircraft state from the dense output).
+    #[must_use]
+    pub const fn trajectory(&self) -> &Trajectory {
+        &self.trajectory
+    }
+
     /// The simulator, with the last run's capture times and link trace.
     #[must_use]
     pub const fn simulator(&self) -> &Simulator {

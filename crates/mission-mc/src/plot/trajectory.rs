@@ -1,0 +1,232 @@
+//! Trajectory figures: overhead track (east, north) and altitude against
+//! time for a few runs, with the waypoints, their capture circles and each
+//! run's outcome marked at its end (filled circle: success, cross:
+//! failure).
+
+use std::path::{Path, PathBuf};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::colors::colormaps::ViridisRGB;
+
+use super::{PlotError, draw_err, ensure_font};
+
+/// One run to draw.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Track {
+    /// Legend label (e.g. `P_A = 1, eps = 0.064 s: success 75.8 s`).
+    pub label: String,
+    /// Whether the mission was completed.
+    pub success: bool,
+    /// Samples `(t_s, east_ft, north_ft, altitude_ft)`.
+    pub points: Vec<(f64, f64, f64, f64)>,
+}
+
+fn extent(it: impl Iterator<Item = f64>) -> (f64, f64) {
+    it.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    })
+}
+
+/// Draws `tracks` over the waypoints `(east_ft, north_ft, alt_ft)` into
+/// `stem.png` and `stem.svg`: overhead on the left, altitude against time
+/// on the right.
+///
+/// # Errors
+/// [`PlotError`] naming the file.
+pub fn track_figure(
+    stem: &Path,
+    title: &str,
+    waypoints_ft: &[(f64, f64, f64)],
+    capture_range_ft: f64,
+    tracks: &[Track],
+    note: &str,
+) -> Result<Vec<PathBuf>, PlotError> {
+    ensure_font()?;
+    let size = (1400u32, 700u32);
+    let pts = || tracks.iter().flat_map(|t| t.points.iter());
+    let pad = 1.5 * capture_range_ft;
+    let (e_lo, e_hi) = extent(pts().map(|p| p.1).chain(waypoints_ft.iter().map(|w| w.0)));
+    let (n_lo, n_hi) = extent(pts().map(|p| p.2).chain(waypoints_ft.iter().map(|w| w.1)));
+    let (a_lo, a_hi) = extent(pts().map(|p| p.3).chain(waypoints_ft.iter().map(|w| w.2)));
+    let (_, t_hi) = extent(pts().map(|p| p.0));
+    let (e_lo, e_hi) = (e_lo - pad, e_hi + pad);
+    let (n_lo, n_hi) = (n_lo - pad, n_hi + pad);
+    let (a_lo, a_hi) = (a_lo - 100.0, a_hi + 100.0);
+    let t_hi = if t_hi.is_finite() { t_hi + 1.0 } else { 10.0 };
+    let frame = Frame {
+        title,
+        size,
+        x: (e_lo, e_hi),
+        y: (n_lo, n_hi),
+        alt: (a_lo, a_hi),
+        t_hi,
+        pad,
+        waypoints_ft,
+        capture_range_ft,
+        tracks,
+        note,
+    };
+    let png = stem.with_extension("png");
+    let svg = stem.with_extension("svg");
+    {
+        let area = BitMapBackend::new(&png, size).into_drawing_area();
+        draw(&area, &frame).map_err(draw_err(&png))?;
+        area.present().map_err(draw_err(&png))?;
+    }
+    {
+        let area = SVGBackend::new(&svg, size).into_drawing_area();
+        draw(&area, &frame).map_err(draw_err(&svg))?;
+        area.present().map_err(draw_err(&svg))?;
+    }
+    Ok(vec![png, svg])
+}
+
+/// What [`draw`] needs besides the drawing area.
+struct Frame<'a> {
+    title: &'a str,
+    size: (u32, u32),
+    x: (f64, f64),
+    y: (f64, f64),
+    alt: (f64, f64),
+    t_hi: f64,
+    pad: f64,
+    waypoints_ft: &'a [(f64, f64, f64)],
+    capture_range_ft: f64,
+    tracks: &'a [Track],
+    note: &'a str,
+}
+
+fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, f: &Frame<'_>) -> Result<(), String> {
+    let Frame {
+        title,
+        size,
+        x: (e_lo, e_hi),
+        y: (n_lo, n_hi),
+        alt: (a_lo, a_hi),
+        t_hi,
+        pad,
+        waypoints_ft,
+        capture_range_ft,
+        tracks,
+        note,
+    } = *f;
+    let n = tracks.len().max(2);
+    #[allow(clippy::cast_precision_loss)]
+    let colour = |k: usize| ViridisRGB::get_color(0.85 * k as f64 / (n - 1) as f64);
+
+    let e = |x: &dyn std::fmt::Display| x.to_string();
+    root.fill(&WHITE).map_err(|x| e(&x))?;
+    let root = root.titled(title, ("sans-serif", 22)).map_err(|x| e(&x))?;
+    let (left, right) = root.split_horizontally(size.0 / 2);
+    let mut top = ChartBuilder::on(&left)
+        .caption("Overhead track", ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(75)
+        .build_cartesian_2d(e_lo..e_hi, n_lo..n_hi)
+        .map_err(|x| e(&x))?;
+    top.configure_mesh()
+        .x_desc("East (ft)")
+        .y_desc("North (ft)")
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 16))
+        .draw()
+        .map_err(|x| e(&x))?;
+    let mut side = ChartBuilder::on(&right)
+        .caption("Altitude", ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(75)
+        .build_cartesian_2d(0.0..t_hi, a_lo..a_hi)
+        .map_err(|x| e(&x))?;
+    side.configure_mesh()
+        .x_desc("Time (s)")
+        .y_desc("Altitude (ft)")
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 16))
+        .draw()
+        .map_err(|x| e(&x))?;
+    for (k, w) in waypoints_ft.iter().enumerate() {
+        top.draw_series(std::iter::once(PathElement::new(
+            (0..=48)
+                .map(|j| {
+                    let a = f64::from(j) / 48.0 * std::f64::consts::TAU;
+                    (
+                        w.0 + capture_range_ft * a.cos(),
+                        w.1 + capture_range_ft * a.sin(),
+                    )
+                })
+                .collect::<Vec<_>>(),
+            RED.stroke_width(2),
+        )))
+        .map_err(|x| e(&x))?;
+        top.draw_series(std::iter::once(Text::new(
+            format!("WP{}", k + 1),
+            (w.0 + pad, w.1),
+            ("sans-serif", 15).into_font().color(&RED),
+        )))
+        .map_err(|x| e(&x))?;
+        side.draw_series(std::iter::once(PathElement::new(
+            vec![(0.0, w.2), (t_hi, w.2)],
+            RED.mix(0.35).stroke_width(1),
+        )))
+        .map_err(|x| e(&x))?;
+    }
+    for (k, t) in tracks.iter().enumerate() {
+        let c = colour(k);
+        top.draw_series(LineSeries::new(
+            t.points.iter().map(|p| (p.1, p.2)),
+            c.stroke_width(2),
+        ))
+        .map_err(|x| e(&x))?
+        .label(t.label.clone())
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(3)));
+        side.draw_series(LineSeries::new(
+            t.points.iter().map(|p| (p.0, p.3)),
+            c.stroke_width(2),
+        ))
+        .map_err(|x| e(&x))?;
+        if let Some(&(tt, east, north, alt)) = t.points.last() {
+            if t.success {
+                top.draw_series(std::iter::once(Circle::new((east, north), 7, c.filled())))
+                    .map_err(|x| e(&x))?;
+                side.draw_series(std::iter::once(Circle::new((tt, alt), 7, c.filled())))
+                    .map_err(|x| e(&x))?;
+            } else {
+                top.draw_series(std::iter::once(Cross::new(
+                    (east, north),
+                    9,
+                    c.stroke_width(3),
+                )))
+                .map_err(|x| e(&x))?;
+                side.draw_series(std::iter::once(Cross::new((tt, alt), 9, c.stroke_width(3))))
+                    .map_err(|x| e(&x))?;
+            }
+        }
+    }
+    top.configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .draw()
+        .map_err(|x| e(&x))?;
+    right
+        .draw(&Text::new(
+            "end of run: filled circle = success, cross = failure",
+            (90, i32::try_from(size.1).unwrap_or(700) - 115),
+            ("sans-serif", 14),
+        ))
+        .map_err(|x| e(&x))?;
+    if !note.is_empty() {
+        right
+            .draw(&Text::new(
+                note.to_string(),
+                (90, i32::try_from(size.1).unwrap_or(700) - 135),
+                ("sans-serif", 14).into_font().color(&RED),
+            ))
+            .map_err(|x| e(&x))?;
+    }
+    Ok(())
+}
