@@ -3,7 +3,10 @@
 //! `driver-overhead/synthetic`: the parallel driver, the design and the
 //! Parquet chunk writes around the synthetic test double (whose own cost is
 //! a few random draws), i.e. the sweep machinery's cost per sample. The
-//! simulator's throughput is measured once it is wired into sweeps.
+//! simulator's sweep throughput (seconds per sample, far above this
+//! overhead) is measured in release by `cargo run --release -p mission-mc
+//! --bin sweep-audit -- throughput --threads 2` (and `profile` for where the
+//! time goes).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use mission_mc::sweep::{NoProgress, SweepSettings, SyntheticRunnerFactory, run_sweep};

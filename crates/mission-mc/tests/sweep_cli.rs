@@ -248,13 +248,32 @@ fn report_writes_an_index_with_every_figure_and_the_test_double_warning() {
         assert!(html.contains(fig), "{fig}");
         assert!(dir.join(fig).exists(), "{fig}");
     }
-    // The default runner is the simulator, which is refused until wired.
+    // The default runner is the simulator: a tiny report (2 samples per
+    // split, plus the trajectory figures) carries no test-double warning.
+    let sim_dir = scratch("report-sim");
     let out = rpas(&[
         "report",
         "--samples",
+        "2",
+        "--resolutions",
         "10",
+        "--quiet",
         "--out",
-        scratch("report-sim").to_str().unwrap(),
+        sim_dir.to_str().unwrap(),
     ]);
-    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let html = std::fs::read_to_string(sim_dir.join("index.html")).unwrap();
+    assert!(!html.contains("TEST DOUBLE"));
+    for fig in [
+        "blockage-strip.png",
+        "trajectories-remote-pilot.png",
+        "trajectories-remote-autopilot.png",
+    ] {
+        assert!(html.contains(fig), "{fig}");
+        assert!(sim_dir.join(fig).exists(), "{fig}");
+    }
 }

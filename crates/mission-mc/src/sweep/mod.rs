@@ -16,6 +16,10 @@
 //! renamed into place once complete; `DIR/manifest.json` records the
 //! settings, the runner's settings, the version and the timing.
 //!
+//! The real runner is [`SimRunnerFactory`] (the closed-loop simulator of
+//! [`crate::sim`]); [`SyntheticRunnerFactory`] is a test double for the
+//! machinery, flagged `test_double: true` in every manifest.
+//!
 //! ```
 //! use mission_mc::sweep::{
 //!     Design, NoProgress, SweepSettings, SyntheticRunnerFactory, read_sweep, run_sweep,
