@@ -1,5 +1,5 @@
 //! The simulator flags of `rpas sweep` and `rpas report`: every setting of
-//! [`SimSettings`] plus the sweep's latency model, each defaulting to the
+//! [`SimSettings`](mission_mc::sim::SimSettings) plus the sweep's latency model, each defaulting to the
 //! mission's own configuration (for `paper-s1` and `paper-s2` the paper's:
 //! remote pilot, zero commands, the paper's arrival rule, continuous
 //! station, cycle rate 1/s). They end up in the manifest through
