@@ -179,11 +179,7 @@ fn main() -> Result<()> {
                 evals as f64 / sim_time
             );
             rows.sort_by(|a, b| b.0.total_cmp(&a.0));
-            let top: f64 = rows
-                .iter()
-                .take(rows.len() / 100 + 1)
-                .map(|x| x.0)
-                .sum();
+            let top: f64 = rows.iter().take(rows.len() / 100 + 1).map(|x| x.0).sum();
             println!(
                 "  slowest 1% of samples take {:.1}% of the time; slowest:",
                 100.0 * top / total_s

@@ -52,11 +52,11 @@ pub use driver::{NoProgress, Progress, Shard, SweepOutcome, SweepSettings, run_s
 pub use error::SweepError;
 pub use manifest::{MANIFEST_FILE, Manifest, SweepFingerprint, Timing};
 pub use merge::merge_shards;
+pub use sim_runner::{LatencyModel, SimRunner, SimRunnerFactory};
 pub use store::{
     CHUNKS_DIR, SampleRow, chunk_file_name, read_chunk, read_sweep, read_sweep_partial,
     write_chunk_atomic,
 };
-pub use sim_runner::{LatencyModel, SimRunner, SimRunnerFactory};
 pub use synthetic::{SyntheticRunner, SyntheticRunnerFactory};
 
 /// One Monte Carlo sample: everything a [`SampleRunner`] needs to fly it.
