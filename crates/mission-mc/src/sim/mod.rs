@@ -198,6 +198,56 @@ struct Aux {
     u: ControlVector,
     refs: References,
     integrators: [f64; 3],
+    /// The unsaturated command of the control law that produced `u` (NaN
+    /// where no law acts: zero commands, a held command, the pre-history).
+    v: ControlVector,
+}
+
+/// The saturation mode of one actuator channel, frozen between events so
+/// that the right-hand side is smooth inside every step: the instants where
+/// a command reaches or leaves its limit are located as events.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Sat {
+    /// Inside the limits: the unsaturated command is applied.
+    Free,
+    /// At the lower limit.
+    Lo,
+    /// At the upper limit.
+    Hi,
+}
+
+/// No law acts on the channels.
+const NO_LAW: ControlVector = [f64::NAN; 4];
+
+/// The saturation mode of command `v` within `[lo, hi]` (NaN: free).
+#[inline]
+fn classify(v: f64, [lo, hi]: [f64; 2]) -> Sat {
+    if v > hi {
+        Sat::Hi
+    } else if v < lo {
+        Sat::Lo
+    } else {
+        Sat::Free
+    }
+}
+
+/// How far command `v` is past the boundary that the mode `m` of a channel
+/// with limits `[lo, hi]` would cross next: positive once the mode must
+/// change (`Free`: beyond either limit; `Hi`: below `hi`; `Lo`: above `lo`).
+#[inline]
+fn past_boundary(v: f64, [lo, hi]: [f64; 2], m: Sat) -> f64 {
+    match m {
+        Sat::Free => (v - hi).max(lo - v),
+        Sat::Hi => hi - v,
+        Sat::Lo => v - lo,
+    }
+}
+
+/// The limits of the four channels `[throttle, elevator, aileron, rudder]`.
+#[inline]
+fn channel_limits(llc: &LowLevelController) -> [[f64; 2]; 4] {
+    let l = &llc.limits;
+    [l.throttle, l.elevator_deg, l.aileron_deg, l.rudder_deg]
 }
 
 /// Per-run mutable context that changes only at events.
@@ -220,6 +270,8 @@ struct Ctx {
     level_vt_ftps: f64,
     /// Pre-history of the station integrators, `E(s) = s * dy0` for `s < 0`.
     dy0: [f64; 3],
+    /// Saturation modes of the applied command's channels.
+    sat: [Sat; 4],
 }
 
 /// The dense-output history of the run.
@@ -288,22 +340,71 @@ fn level_hold_refs(
 }
 
 impl<G: Guidance> Rhs<'_, G> {
+    /// The LQR inner loop's command with the saturation modes of the
+    /// context applied, and the unsaturated command. Inside the limits this
+    /// is bit-identical to [`LowLevelController::control`].
+    #[inline]
+    fn law(
+        &self,
+        x: &StateVector,
+        integrators: &[f64; 3],
+        refs: &References,
+    ) -> (ControlVector, ControlVector) {
+        let eq = &self.llc.equilibrium;
+        let k = &self.llc.gains;
+        let d_alpha = x[idx::ALPHA] - eq.x[idx::ALPHA];
+        let long = [d_alpha, x[idx::Q] - eq.x[idx::Q], integrators[0]];
+        let lat = [
+            x[idx::BETA] - eq.x[idx::BETA],
+            x[idx::P] - eq.x[idx::P],
+            x[idx::R] - eq.x[idx::R],
+            integrators[1],
+            integrators[2],
+        ];
+        let dot3 = |g: &[f64; 3], v: &[f64; 3]| g[0] * v[0] + g[1] * v[1] + g[2] * v[2];
+        let dot5 = |g: &[f64; 5], v: &[f64; 5]| {
+            g[0] * v[0] + g[1] * v[1] + g[2] * v[2] + g[3] * v[3] + g[4] * v[4]
+        };
+        let v = [
+            refs.throttle + eq.u[0],
+            eq.u[1] - dot3(&k.k_long, &long),
+            eq.u[2] - dot5(&k.k_lat[0], &lat),
+            eq.u[3] - dot5(&k.k_lat[1], &lat),
+        ];
+        let lim = channel_limits(self.llc);
+        let mut u = v;
+        for ((uk, &m), [lo, hi]) in u.iter_mut().zip(&self.ctx.sat).zip(lim) {
+            match m {
+                Sat::Free => {}
+                Sat::Lo => *uk = lo,
+                Sat::Hi => *uk = hi,
+            }
+        }
+        (u, v)
+    }
+
     /// The command the station's side would have applied at `t` on a
     /// perfect link: surfaces and throttle (remote piloting) or references
     /// (remote autopilot), from the delayed view.
     #[inline]
-    fn station(&self, t: f64, y: &SimState, x: &StateVector) -> (ControlVector, References) {
+    fn station(
+        &self,
+        t: f64,
+        y: &SimState,
+        x: &StateVector,
+    ) -> (ControlVector, References, ControlVector) {
         let c = self.ctx;
         if c.d_s <= 0.0 {
             let refs = self.guidance.references(c.tgt_now, x);
             let i = [y[I0], y[I0 + 1], y[I0 + 2]];
-            return (self.llc.control(x, &i, &refs), refs);
+            let (u, v) = self.law(x, &i, &refs);
+            return (u, refs, v);
         }
         let sigma = t - c.d_s;
         if self.autonomy == Autonomy::RemotePilot && t - c.eps_up_s < 0.0 {
             // Before the station's first command arrives: its command at 0.
             let refs = self.guidance.references(0, self.x0);
-            return (self.c0, refs);
+            return (self.c0, refs, NO_LAW);
         }
         let (xs, es) = if sigma < 0.0 {
             (
@@ -326,9 +427,10 @@ impl<G: Guidance> Rhs<'_, G> {
                 es[1] - off * c.dy0[1],
                 es[2] - off * c.dy0[2],
             ];
-            (self.llc.control(&xs, &e, &refs), refs)
+            let (u, v) = self.law(&xs, &e, &refs);
+            (u, refs, v)
         } else {
-            ([0.0; 4], refs)
+            ([0.0; 4], refs, NO_LAW)
         }
     }
 
@@ -337,10 +439,11 @@ impl<G: Guidance> Rhs<'_, G> {
         let x = aircraft(y);
         let i = [y[I0], y[I0 + 1], y[I0 + 2]];
         let c = self.ctx;
-        let (u, refs_flown, d_i_refs, fallback) = match self.autonomy {
+        let (u, refs_flown, d_i_refs, fallback, v) = match self.autonomy {
             Autonomy::Onboard => {
                 let refs = self.guidance.references(c.tgt_now, &x);
-                (self.llc.control(&x, &i, &refs), refs, refs, None)
+                let (u, v) = self.law(&x, &i, &refs);
+                (u, refs, refs, None, v)
             }
             Autonomy::RemoteAutopilot => {
                 let refs = if c.link_ok {
@@ -357,7 +460,8 @@ impl<G: Guidance> Rhs<'_, G> {
                         }
                     }
                 };
-                (self.llc.control(&x, &i, &refs), refs, refs, None)
+                let (u, v) = self.law(&x, &i, &refs);
+                (u, refs, refs, None, v)
             }
             Autonomy::RemotePilot => {
                 let now_refs = if c.d_s <= 0.0 && c.link_ok {
@@ -366,17 +470,18 @@ impl<G: Guidance> Rhs<'_, G> {
                     Some(self.guidance.references(c.tgt_now, &x))
                 };
                 if c.link_ok {
-                    let (u, refs) = self.station(t, y, &x);
-                    (u, refs, now_refs.unwrap_or(refs), None)
+                    let (u, refs, v) = self.station(t, y, &x);
+                    (u, refs, now_refs.unwrap_or(refs), None, v)
                 } else {
                     let now = now_refs.unwrap_or_default();
                     match self.policy {
-                        LostLinkPolicy::ZeroCommands => ([0.0; 4], now, now, None),
-                        LostLinkPolicy::HoldLast => (c.held_u, now, now, None),
+                        LostLinkPolicy::ZeroCommands => ([0.0; 4], now, now, None, NO_LAW),
+                        LostLinkPolicy::HoldLast => (c.held_u, now, now, None, NO_LAW),
                         LostLinkPolicy::LevelHold => {
                             let lr = level_hold_refs(self.ap, &x, c.level_alt_ft, c.level_vt_ftps);
                             let fi = [y[F0], y[F0 + 1], y[F0 + 2]];
-                            (self.llc.control(&x, &fi, &lr), lr, now, Some(lr))
+                            let (u, v) = self.law(&x, &fi, &lr);
+                            (u, lr, now, Some(lr), v)
                         }
                     }
                 }
@@ -401,6 +506,7 @@ impl<G: Guidance> Rhs<'_, G> {
             u,
             refs: refs_flown,
             integrators: i,
+            v,
         }
     }
 }
@@ -427,6 +533,12 @@ pub struct Simulator<G = WaypointGuidance> {
 
 /// Largest step of the exact capture root search, s (its tolerance).
 const ROOT_TOL_S: f64 = 1e-12;
+/// Bracket width at which a saturation switch counts as located, s.
+const SWITCH_TOL_S: f64 = 1e-10;
+/// How far (deg, or throttle fraction) a command must pass a limit before a
+/// step is searched for a saturation switch: above the noise between the
+/// dense output and the step that is redone to end on the switch.
+const SAT_HYSTERESIS: f64 = 1e-7;
 
 impl Simulator<WaypointGuidance> {
     /// A simulator of `mission` with the benchmark's waypoint autopilot.
@@ -761,6 +873,7 @@ impl<G: Guidance> Simulator<G> {
             level_alt_ft: self.x0[idx::ALT],
             level_vt_ftps: self.x0[idx::VT],
             dy0,
+            sat: [Sat::Free; 4],
         };
         // Mask event shifts: uplink view X(t - shift_up), downlink X(t - D).
         let packet = self.settings.arrival == ArrivalRule::Packet;
@@ -779,8 +892,7 @@ impl<G: Guidance> Simulator<G> {
         let mut t = 0.0_f64;
         let mut f0 = [0.0; SIM_STATES];
         let mut evals: u64 = 0;
-        let mut aux = self.rhs(&ctx, c0).eval(t, &y, &mut f0);
-        evals += 1;
+        let mut aux = self.eval_settled(&mut ctx, c0, t, &y, &mut f0, &mut evals);
         let (mut h, adaptive, rtol, atol, h_max) = match self.settings.method {
             Method::Rk4 { h_s } => (h_s, false, 0.0, 0.0, h_s),
             Method::Dopri5 {
@@ -792,6 +904,10 @@ impl<G: Guidance> Simulator<G> {
         let (mut accepted, mut rejected) = (0u64, 0u64);
         let mut completed_at: Option<f64> = None;
         let mut capture_stop: Option<f64> = None;
+        // A located saturation switch ahead: (time, channel, new mode).
+        let mut switch_stop: Option<(f64, usize, Sat)> = None;
+        // Mode changes at the current instant without a step (a guard).
+        let mut switches_here = 0u32;
         let mut closest_miss = f64::INFINITY;
         let mut min_closing = f64::INFINITY;
         let mut on_time = 0.0;
@@ -856,8 +972,9 @@ impl<G: Guidance> Simulator<G> {
                     // Link lost at t: hold what was arriving, set fallback.
                     let rhs = self.rhs(&ctx, c0);
                     let x = aircraft(&y);
-                    let (u, refs) = rhs.station(t, &y, &x);
-                    ctx.held_u = u;
+                    let (u, refs, _) = rhs.station(t, &y, &x);
+                    let lim = channel_limits(&self.llc);
+                    ctx.held_u = std::array::from_fn(|k| u[k].min(lim[k][1]).max(lim[k][0]));
                     ctx.held_refs = refs;
                     ctx.level_alt_ft = x[idx::ALT];
                     ctx.level_vt_ftps = x[idx::VT];
@@ -870,13 +987,16 @@ impl<G: Guidance> Simulator<G> {
                 ctx.link_ok = ok;
                 changed = true;
             }
+            if changed {
+                // The right-hand side changed: a located switch is stale.
+                switch_stop = None;
+            }
             #[allow(clippy::float_cmp, reason = "t lands exactly on the event time")]
             if fixed_events.iter().any(|&e| e > 0.0 && e == t) {
                 changed = true;
             }
             if changed {
-                aux = self.rhs(&ctx, c0).eval(t, &y, &mut f0);
-                evals += 1;
+                aux = self.eval_settled(&mut ctx, c0, t, &y, &mut f0, &mut evals);
             }
             // --- end of run? ---
             if let Some(tc) = completed_at {
@@ -950,6 +1070,9 @@ impl<G: Guidance> Simulator<G> {
             if let Some(cs) = capture_stop {
                 t_stop = t_stop.min(cs);
             }
+            if let Some((ts, _, _)) = switch_stop {
+                t_stop = t_stop.min(ts);
+            }
             let remaining = t_stop - t;
             let land = h >= remaining;
             let h_try = if land { remaining } else { h };
@@ -957,16 +1080,23 @@ impl<G: Guidance> Simulator<G> {
 
             // --- one step (with a corrector pass when the delay overlaps) ---
             let mut step: Step<SIM_STATES>;
+            let crossed: [bool; 4];
             {
                 let mut n_ev = 0u64;
                 let overlap = d_s > 0.0 && t1 - d_s > t;
                 let passes = if overlap { 2 } else { 1 };
-                step = self.one_step(&ctx, c0, t, &y, &f0, h_try, adaptive, rtol, atol, &mut n_ev);
+                let mut cr = [false; 4];
+                step = self.one_step(
+                    &ctx, c0, t, &y, &f0, h_try, adaptive, rtol, atol, &mut n_ev, &mut cr,
+                );
                 for _ in 1..passes {
                     self.hist.tentative = Some(step.segment);
-                    step =
-                        self.one_step(&ctx, c0, t, &y, &f0, h_try, adaptive, rtol, atol, &mut n_ev);
+                    cr = [false; 4];
+                    step = self.one_step(
+                        &ctx, c0, t, &y, &f0, h_try, adaptive, rtol, atol, &mut n_ev, &mut cr,
+                    );
                 }
+                crossed = cr;
                 self.hist.tentative = None;
                 evals += n_ev;
             }
@@ -999,6 +1129,35 @@ impl<G: Guidance> Simulator<G> {
             }
             let mut seg = step.segment;
             seg.h_s = t1 - t;
+            // --- saturation switches inside the step ---
+            #[allow(
+                clippy::float_cmp,
+                reason = "t_stop is the switch time itself when it is the stop"
+            )]
+            let forced_switch = switch_stop.is_some_and(|(ts, _, _)| land && ts == t_stop);
+            let mut switch_at_end: Option<(usize, Sat)> = None;
+            if !forced_switch && switches_here < 8 && crossed.iter().any(|&c| c) {
+                self.hist.tentative = Some(seg);
+                let found = self.locate_switch(&ctx, c0, &seg, t, t1, crossed, &mut evals);
+                self.hist.tentative = None;
+                match found {
+                    Some((ts, k, m)) if ts <= t => {
+                        // Already past the boundary at t: switch now.
+                        ctx.sat[k] = m;
+                        switches_here += 1;
+                        aux = self.rhs(&ctx, c0).eval(t, &y, &mut f0);
+                        evals += 1;
+                        continue;
+                    }
+                    Some((ts, k, m)) if ts < t1 => {
+                        // Redo the step to stop exactly at the switch.
+                        switch_stop = Some((ts, k, m));
+                        continue;
+                    }
+                    Some((_, k, m)) => switch_at_end = Some((k, m)),
+                    None => {}
+                }
+            }
             // --- capture check ---
             #[allow(
                 clippy::float_cmp,
@@ -1066,6 +1225,7 @@ impl<G: Guidance> Simulator<G> {
             y = step.y1;
             f0 = step.f1;
             t = t1;
+            switches_here = 0;
             // --- checks ---
             if let Some(reason) = self.check_state(&y) {
                 let (tf, why) = self.locate_failure(&seg, t0, t1, reason);
@@ -1085,6 +1245,17 @@ impl<G: Guidance> Simulator<G> {
                     evals,
                 );
             }
+            if forced_switch || switch_at_end.is_some() {
+                let (k, m) = if forced_switch {
+                    switch_stop.take().map(|(_, k, m)| (k, m))
+                } else {
+                    switch_at_end
+                }
+                .unwrap_or((0, ctx.sat[0]));
+                ctx.sat[k] = m;
+                aux = self.rhs(&ctx, c0).eval(t, &y, &mut f0);
+                evals += 1;
+            }
             if forced || captured_at_end {
                 capture_stop = None;
                 // Closing speed by a central difference on the segment.
@@ -1102,8 +1273,7 @@ impl<G: Guidance> Simulator<G> {
                 if ctx.tgt_now == n_wp {
                     completed_at = Some(t);
                 }
-                aux = self.rhs(&ctx, c0).eval(t, &y, &mut f0);
-                evals += 1;
+                aux = self.eval_settled(&mut ctx, c0, t, &y, &mut f0, &mut evals);
             }
             let _ = aux;
             if adaptive {
@@ -1116,6 +1286,117 @@ impl<G: Guidance> Simulator<G> {
                 h = (if land && h_try < h { h } else { h_try * fac }).min(h_max);
             }
         }
+    }
+
+    /// The right-hand side at `(t, y)` into `f0` after setting the
+    /// saturation modes from the unsaturated command there (at an event the
+    /// command may jump across a limit).
+    fn eval_settled(
+        &self,
+        ctx: &mut Ctx,
+        c0: ControlVector,
+        t: f64,
+        y: &SimState,
+        f0: &mut SimState,
+        evals: &mut u64,
+    ) -> Aux {
+        let lim = channel_limits(&self.llc);
+        let aux = self.rhs(ctx, c0).eval(t, y, f0);
+        *evals += 1;
+        let sat: [Sat; 4] = std::array::from_fn(|k| classify(aux.v[k], lim[k]));
+        if sat == ctx.sat {
+            return aux;
+        }
+        ctx.sat = sat;
+        *evals += 1;
+        self.rhs(ctx, c0).eval(t, y, f0)
+    }
+
+    /// The first instant in `(t0, t1]` where the unsaturated command of a
+    /// channel flagged in `crossed` passes the boundary of its mode, on the
+    /// step's dense output, with the channel and its new mode. `None` if
+    /// the dense output shows no crossing (the flag came from a stage
+    /// state only).
+    #[allow(clippy::too_many_arguments, reason = "internal event helper")]
+    fn locate_switch(
+        &self,
+        ctx: &Ctx,
+        c0: ControlVector,
+        seg: &Segment<SIM_STATES>,
+        t0: f64,
+        t1: f64,
+        crossed: [bool; 4],
+        evals: &mut u64,
+    ) -> Option<(f64, usize, Sat)> {
+        let rhs = self.rhs(ctx, c0);
+        let lim = channel_limits(&self.llc);
+        let mut yk = [0.0; SIM_STATES];
+        let mut dk = [0.0; SIM_STATES];
+        let mut v_at = |tt: f64| {
+            seg.eval_into(tt, &mut yk, 0);
+            *evals += 1;
+            rhs.eval(tt, &yk, &mut dk).v
+        };
+        let g = |v: &ControlVector, k: usize| past_boundary(v[k], lim[k], ctx.sat[k]);
+        // Bracket on the quarter points.
+        let mut prev = t0;
+        let mut g_prev = v_at(t0);
+        for q in 1..=4 {
+            let tq = if q == 4 {
+                t1
+            } else {
+                t0 + (t1 - t0) * f64::from(q) / 4.0
+            };
+            let vq = v_at(tq);
+            let mut best: Option<(f64, usize, Sat)> = None;
+            for k in (0..4).filter(|&k| crossed[k] && g(&vq, k) > SAT_HYSTERESIS) {
+                let new = match ctx.sat[k] {
+                    Sat::Free if vq[k] > lim[k][1] => Sat::Hi,
+                    Sat::Free => Sat::Lo,
+                    _ => Sat::Free,
+                };
+                // Illinois regula falsi on g_k over [prev, tq].
+                let (mut a, mut b) = (prev, tq);
+                let (mut ga, mut gb) = (g(&g_prev, k), g(&vq, k));
+                if ga >= 0.0 {
+                    b = a;
+                } else {
+                    let mut side = 0i8;
+                    for _ in 0..40 {
+                        if b - a <= SWITCH_TOL_S {
+                            break;
+                        }
+                        let m = (a * gb - b * ga) / (gb - ga);
+                        let m = if m > a && m < b { m } else { 0.5 * (a + b) };
+                        let gm = g(&v_at(m), k);
+                        if gm > 0.0 {
+                            b = m;
+                            gb = gm;
+                            if side == 1 {
+                                ga *= 0.5;
+                            }
+                            side = 1;
+                        } else {
+                            a = m;
+                            ga = gm;
+                            if side == -1 {
+                                gb *= 0.5;
+                            }
+                            side = -1;
+                        }
+                    }
+                }
+                if best.is_none_or(|(tb, _, _)| b < tb) {
+                    best = Some((b, k, new));
+                }
+            }
+            if best.is_some() {
+                return best;
+            }
+            prev = tq;
+            g_prev = vq;
+        }
+        None
     }
 
     #[allow(clippy::too_many_arguments, reason = "internal hot-loop helper")]
@@ -1131,11 +1412,18 @@ impl<G: Guidance> Simulator<G> {
         rtol: f64,
         atol: f64,
         evals: &mut u64,
+        crossed: &mut [bool; 4],
     ) -> Step<SIM_STATES> {
         let rhs = self.rhs(ctx, c0);
+        let lim = channel_limits(&self.llc);
         let mut f = |tt: f64, yy: &SimState, dy: &mut SimState| {
             *evals += 1;
-            let _ = rhs.eval(tt, yy, dy);
+            let a = rhs.eval(tt, yy, dy);
+            for k in 0..4 {
+                if past_boundary(a.v[k], lim[k], ctx.sat[k]) > SAT_HYSTERESIS {
+                    crossed[k] = true;
+                }
+            }
         };
         if adaptive {
             dopri5_step(&mut f, t, y, f0, h, rtol, atol, N_ERR)
