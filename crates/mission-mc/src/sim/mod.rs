@@ -902,6 +902,9 @@ impl<G: Guidance> Simulator<G> {
             } => (h_max_s.min(0.01), true, rtol, atol, h_max_s),
         };
         let (mut accepted, mut rejected) = (0u64, 0u64);
+        // Step-size control: PI (Gustafsson, Hairer's beta = 0.04) on the
+        // previous accepted error, no growth right after a rejection.
+        let (mut err_old, mut just_rejected) = (1e-4_f64, false);
         let mut completed_at: Option<f64> = None;
         let mut capture_stop: Option<f64> = None;
         // A located saturation switch ahead: (time, channel, new mode).
@@ -1102,6 +1105,7 @@ impl<G: Guidance> Simulator<G> {
             }
             if adaptive && (step.err.is_nan() || step.err > 1.0) {
                 rejected += 1;
+                just_rejected = true;
                 let fac = if step.err.is_finite() {
                     (0.9 * step.err.powf(-0.2)).clamp(0.2, 1.0)
                 } else {
@@ -1277,11 +1281,11 @@ impl<G: Guidance> Simulator<G> {
             }
             let _ = aux;
             if adaptive {
-                let fac = if step.err > 0.0 {
-                    (0.9 * step.err.powf(-0.2)).clamp(0.2, 5.0)
-                } else {
-                    5.0
-                };
+                let err = step.err.max(1e-10);
+                let fac_max = if just_rejected { 1.0 } else { 5.0 };
+                let fac = (0.9 * err.powf(-0.17) * err_old.powf(0.04)).clamp(0.2, fac_max);
+                err_old = err.max(1e-4);
+                just_rejected = false;
                 // After a step clipped to an event keep the proposal.
                 h = (if land && h_try < h { h } else { h_try * fac }).min(h_max);
             }
