@@ -94,3 +94,76 @@ fn tightening_the_tolerance_tenfold_converges() {
     eprintln!("{text}");
     assert!(!text.contains("unexplained:"), "{text}");
 }
+
+/// Fixed-step RK4 converges when the step is halved: on `paper-s1` the
+/// outcome never flips between h = 1/100, 1/200 and 1/400 s except for
+/// borderline runs, and the completion-time change from halving shrinks as
+/// the step does (every event, actuator saturations included, is located, so
+/// no step straddles a switch of the right-hand side). In the paper's
+/// configuration (remote pilot) halving 1/200 s changes completion times by
+/// less than 1 ms. The remote autopilot converges more slowly (measured:
+/// 13 ms, then 5 ms): its guidance law has clamps (no negative g in a
+/// descending bank, the bank and throttle limits) that are not yet located
+/// as events. Debug builds fly 3 samples per configuration, release builds
+/// 30.
+#[test]
+fn halving_the_rk4_step_converges() {
+    let n = if cfg!(debug_assertions) { 3 } else { 30 };
+    let mut rng = commlink::substream_rng(2024, 0, commlink::Substream::custom(5).unwrap());
+    let mission = Mission::paper_s1();
+    let mut report = Vec::new();
+    for autonomy in [Autonomy::RemotePilot, Autonomy::RemoteAutopilot] {
+        let sims: Vec<_> = [0.01, 0.005, 0.0025]
+            .into_iter()
+            .map(|h_s| {
+                let s = SimSettings {
+                    autonomy,
+                    method: Method::Rk4 { h_s },
+                    ..mission.default_settings()
+                };
+                Simulator::new(&mission, s).unwrap()
+            })
+            .collect();
+        let mut sims = sims;
+        // Worst completion-time change, ms: h -> h/2 and h/2 -> h/4.
+        let (mut worst_coarse, mut worst_fine) = (0.0_f64, 0.0_f64);
+        for i in 0..n {
+            let p_a: f64 = rng.random_range(0.5..=1.0);
+            let eps: f64 = rng.random_range(0.0..=0.1);
+            let runs: Vec<RunSummary> = sims
+                .iter_mut()
+                .map(|s| s.fly(p_a, eps, 11, i).unwrap())
+                .collect();
+            for w in runs.windows(2) {
+                let flip = w[0].outcome.is_success() != w[1].outcome.is_success();
+                assert!(
+                    !flip || borderline(&w[0], &w[1], mission.capture_range_ft, 150.0),
+                    "{autonomy:?} p_a {p_a} eps {eps}: {:?} vs {:?}",
+                    w[0].outcome,
+                    w[1].outcome
+                );
+            }
+            let dt = |a: &RunSummary, b: &RunSummary| match (
+                a.outcome.completion_time_s(),
+                b.outcome.completion_time_s(),
+            ) {
+                (Some(x), Some(y)) => 1e3 * (x - y).abs(),
+                _ => 0.0,
+            };
+            worst_coarse = worst_coarse.max(dt(&runs[0], &runs[1]));
+            worst_fine = worst_fine.max(dt(&runs[1], &runs[2]));
+        }
+        report.push(format!(
+            "{autonomy:?}: worst |dt| {worst_coarse:.4} ms (1/100 -> 1/200 s), \
+             {worst_fine:.4} ms (1/200 -> 1/400 s)"
+        ));
+        assert!(
+            worst_fine <= worst_coarse,
+            "{autonomy:?}: halving must shrink the change: {report:?}"
+        );
+        if autonomy == Autonomy::RemotePilot {
+            assert!(worst_fine < 1.0, "{report:?}");
+        }
+    }
+    eprintln!("{}", report.join("\n"));
+}

@@ -97,3 +97,43 @@ fn paper_scenarios_capture_times_match_the_reference() {
         }
     }
 }
+
+/// The track of `paper-s1` with a perfect link in the benchmark-compatible
+/// settings spans the ranges the mission's reconstruction documents (issue
+/// 6: east -11563..3783 ft, north 0..20062 ft, altitude 3790..4519 ft,
+/// airspeed 540..559 ft/s), inside the airspace the paper describes.
+#[test]
+fn paper_s1_track_spans_the_documented_ranges() {
+    let mission = Mission::paper_s1();
+    let settings = SimSettings {
+        autonomy: Autonomy::Onboard,
+        ..SimSettings::aerobench()
+    };
+    let mut sim = Simulator::new(&mission, settings).unwrap();
+    let mut traj = Trajectory::new(30.0);
+    let s = sim
+        .fly_trace(&perfect(), 0.0, 0.0, Some(&mut traj))
+        .unwrap();
+    assert!(s.outcome.is_success(), "{:?}", s.outcome);
+    let span = |i: usize| {
+        traj.rows
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| {
+                (lo.min(r.x[i]), hi.max(r.x[i]))
+            })
+    };
+    // (state index, documented span, tolerance): the documented figures
+    // are rounded to whole units.
+    for (name, i, want, tol) in [
+        ("east_ft", 10, (-11563.0, 3783.0), 5.0),
+        ("north_ft", 9, (0.0, 20062.0), 5.0),
+        ("altitude_ft", 11, (3790.0, 4519.0), 2.0),
+        ("vt_ft_s", 0, (540.0, 559.0), 1.0),
+    ] {
+        let got = span(i);
+        assert!(
+            (got.0 - want.0).abs() < tol && (got.1 - want.1).abs() < tol,
+            "{name}: span {got:?}, documented {want:?}"
+        );
+    }
+}
