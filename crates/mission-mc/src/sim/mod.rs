@@ -32,8 +32,10 @@
 //! command arrives; if not, the [`LostLinkPolicy`] applies. Every change of
 //! the right-hand side (a link switch shifted by its delay, a capture, the
 //! station's delayed view of a capture at `t_c + D`, the instants `eps_up`
-//! and `D` where the frozen pre-history ends) is an event at which the
-//! integrator stops exactly. See `docs/simulator.md`.
+//! and `D` where the frozen pre-history ends, an actuator command reaching
+//! or leaving its limit) is an event at which the integrator stops exactly;
+//! between events each actuator's saturation mode is frozen. See
+//! `docs/simulator.md`.
 
 mod outcome;
 mod settings;
