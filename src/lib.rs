@@ -8,9 +8,15 @@
 //!   (the `rcp-metrics` crate).
 //! - [`link`]: sampled C2 link traces, latency, delay lines and packet
 //!   channels (the `commlink` crate).
-//! - [`f16`]: the nonlinear F-16 model, envelope check, trim and
+//! - [`f16`](mod@f16): the nonlinear F-16 model, envelope check, trim and
 //!   linearization (the `f16-dynamics` crate).
+//! - [`control`]: Riccati/LQR design, the inner loop and the waypoint
+//!   autopilot (the `f16-control` crate).
+//! - [`mission`]: missions, the simulator with the link in the loop, sweeps,
+//!   envelopes and figures (the `mission-mc` crate).
 
 pub use commlink as link;
+pub use f16_control as control;
 pub use f16_dynamics as f16;
+pub use mission_mc as mission;
 pub use rcp_metrics as rcp;

@@ -8,7 +8,7 @@
 //!   ([`LowLevelController::closed_loop`]).
 //! - [`autopilot`]: the [`Autopilot`] trait and the benchmark's
 //!   [`WaypointAutopilot`].
-//! - [`design`]: the benchmark's gain design pipeline (trim, linearize,
+//! - [`design`](mod@design): the benchmark's gain design pipeline (trim, linearize,
 //!   augmented systems, LQR) at any design point and weights
 //!   ([`DesignSettings`], [`design()`]).
 //!
