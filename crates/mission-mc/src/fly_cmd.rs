@@ -5,9 +5,12 @@ use std::io::Write;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use mission_mc::mission::{Mission, parse_arrival, parse_autonomy, parse_lost_link};
+use mission_mc::plot::{FlightFrame, flight_figure};
 use mission_mc::sim::{CaptureCheck, RunSummary, SimSettings, Simulator, Trajectory};
 use rcp_metrics::{LinkFamily, Rate};
 use serde_json::json;
+
+use crate::fly_output::{self, TrajectoryFormat};
 
 /// Flags of `rpas fly`.
 #[derive(Debug, Args)]
@@ -90,9 +93,15 @@ pub(crate) struct FlyArgs {
     #[arg(long)]
     json: bool,
 
-    /// Write the trajectory to this CSV file.
+    /// Write the trajectory to this file: CSV (`.csv`) or Parquet
+    /// (`.parquet`), by extension.
     #[arg(long, value_name = "FILE")]
     trajectory: Option<String>,
+
+    /// Draw the flight (track, altitude, alpha, airspeed, controls, link
+    /// mask) into this PNG (`.png`) or SVG (`.svg`) file.
+    #[arg(long, value_name = "FILE")]
+    plot: Option<String>,
 
     /// Output rate of the trajectory, Hz.
     #[arg(long, value_name = "HZ", default_value_t = 30.0)]
@@ -125,17 +134,9 @@ fn settings(args: &FlyArgs, mission: &Mission) -> Result<SimSettings> {
 }
 
 fn write_csv(path: &str, traj: &Trajectory) -> Result<()> {
-    if !path.ends_with(".csv") {
-        bail!("--trajectory: only .csv files are supported, got {path:?}");
-    }
     let f = std::fs::File::create(path).with_context(|| format!("cannot create {path}"))?;
     let mut w = std::io::BufWriter::new(f);
-    writeln!(
-        w,
-        "t_s,vt_ft_s,alpha_rad,beta_rad,phi_rad,theta_rad,psi_rad,p_rad_s,q_rad_s,r_rad_s,\
-         north_ft,east_ft,altitude_ft,power,int_e_nz,int_e_ps,int_e_nyr,nz_ref_g,ps_ref_rad_s,\
-         nyr_ref,throttle_ref,throttle,elevator_deg,aileron_deg,rudder_deg,link_on,target_waypoint"
-    )?;
+    writeln!(w, "{}", fly_output::COLUMNS.join(","))?;
     for r in &traj.rows {
         write!(w, "{}", r.t_s)?;
         for v in
@@ -181,10 +182,27 @@ pub(crate) fn run(args: &FlyArgs) -> Result<()> {
             bail!("{flag} must be in [0, 10] s, got {v}");
         }
     }
-    let mut traj = args.trajectory.as_ref().map(|_| Trajectory::new(args.rate));
+    let format = args
+        .trajectory
+        .as_deref()
+        .map(TrajectoryFormat::of)
+        .transpose()?;
+    if let Some(p) = &args.plot {
+        let ext = std::path::Path::new(p)
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        if !matches!(ext.as_deref(), Some("png" | "svg")) {
+            bail!("--plot must name a .png or .svg file, got {p:?}");
+        }
+    }
+    let record = args.trajectory.is_some() || args.plot.is_some();
+    let mut traj = record.then(|| Trajectory::new(args.rate));
     let s: RunSummary = sim.fly_link(&link, up, down, args.seed, args.sample, traj.as_mut())?;
-    if let (Some(path), Some(t)) = (&args.trajectory, &traj) {
-        write_csv(path, t)?;
+    if let (Some(path), Some(format), Some(t)) = (&args.trajectory, format, &traj) {
+        match format {
+            TrajectoryFormat::Csv => write_csv(path, t)?,
+            TrajectoryFormat::Parquet => fly_output::write_parquet(path, t)?,
+        }
     }
     let config = format!(
         "{} / {} / {} rule / continuous station{}",
@@ -197,6 +215,33 @@ pub(crate) fn run(args: &FlyArgs) -> Result<()> {
         }
     );
     let times = sim.waypoint_times_s();
+    if let (Some(path), Some(t)) = (&args.plot, &traj) {
+        let outcome = match s.outcome {
+            mission_mc::sim::Outcome::Success { completion_time_s } => {
+                format!("success at {completion_time_s:.2} s")
+            }
+            mission_mc::sim::Outcome::Failure { reason, time_s } => {
+                format!("failure at {time_s:.2} s ({})", reason.name())
+            }
+        };
+        let title = format!(
+            "{}: {}, P_A = {}, eps up {up} s / down {down} s: {outcome}",
+            mission.name,
+            settings.autonomy.name(),
+            args.availability
+        );
+        let wps: Vec<(f64, f64, f64)> = mission
+            .waypoints
+            .iter()
+            .map(|w| (w.east_ft, w.north_ft, w.alt_ft))
+            .collect();
+        let frame = FlightFrame {
+            title: &title,
+            waypoints_ft: &wps,
+            capture_range_ft: mission.capture_range_ft,
+        };
+        flight_figure(std::path::Path::new(path), &frame, t).context("--plot")?;
+    }
     if args.json {
         let v = json!({
             "mission": mission.name,

@@ -19,6 +19,7 @@ use clap::{Parser, Subcommand};
 mod design_cmd;
 mod envelope_cmd;
 mod fly_cmd;
+mod fly_output;
 mod merge_cmd;
 mod missions_cmd;
 mod rcp_cmd;

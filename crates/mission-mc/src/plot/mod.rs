@@ -3,9 +3,12 @@
 //! completion-time heatmaps with labelled contour lines
 //! ([`marching_squares`]), difference maps, the communicability plots and
 //! the maximum-tolerable-latency plot, and trajectory figures
-//! ([`track_figure`]: overhead and altitude, outcomes marked).
+//! ([`track_figure`]: overhead and altitude, outcomes marked), and the
+//! figure of one flight ([`flight_figure`]: track, altitude, alpha,
+//! airspeed, controls and the link mask against time).
 
 mod contour;
+mod flight;
 mod trajectory;
 
 use std::path::{Path, PathBuf};
@@ -15,6 +18,7 @@ use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
 
 pub use contour::{Segment, marching_squares};
+pub use flight::{FlightFrame, flight_figure};
 pub use trajectory::{Track, track_figure};
 
 use crate::envelope::{CommRow, Histogram2d, LatencyLimitRow};
