@@ -241,11 +241,14 @@ pub struct ClosedLoopOutput {
 }
 
 impl LowLevelController {
-    /// The saturated control for aircraft state `x`, integrator states
-    /// `integrators` and references `refs`.
+    /// The control law before saturation: `[throttle_ref + u_eq,throttle,
+    /// elevator, aileron, rudder]` for aircraft state `x`, integrator states
+    /// `integrators` and references `refs` (see the module docs). Simulators
+    /// that locate saturation switches as events use it with their own
+    /// saturation modes; [`LowLevelController::control`] clips it.
     #[inline]
     #[must_use]
-    pub fn control(
+    pub fn unsaturated_control(
         &self,
         x: &StateVector,
         integrators: &[f64; NUM_INTEGRATORS],
@@ -266,12 +269,31 @@ impl LowLevelController {
         let dot5 = |g: &[f64; 5], v: &[f64; 5]| {
             g[0] * v[0] + g[1] * v[1] + g[2] * v[2] + g[3] * v[3] + g[4] * v[4]
         };
+        [
+            refs.throttle + eq.u[0],
+            eq.u[1] - dot3(&k.k_long, &long),
+            eq.u[2] - dot5(&k.k_lat[0], &lat),
+            eq.u[3] - dot5(&k.k_lat[1], &lat),
+        ]
+    }
+
+    /// The saturated control for aircraft state `x`, integrator states
+    /// `integrators` and references `refs`.
+    #[inline]
+    #[must_use]
+    pub fn control(
+        &self,
+        x: &StateVector,
+        integrators: &[f64; NUM_INTEGRATORS],
+        refs: &References,
+    ) -> ControlVector {
+        let [throttle, elevator, aileron, rudder] = self.unsaturated_control(x, integrators, refs);
         let lim = &self.limits;
         [
-            clip(refs.throttle + eq.u[0], lim.throttle),
-            clip(eq.u[1] - dot3(&k.k_long, &long), lim.elevator_deg),
-            clip(eq.u[2] - dot5(&k.k_lat[0], &lat), lim.aileron_deg),
-            clip(eq.u[3] - dot5(&k.k_lat[1], &lat), lim.rudder_deg),
+            clip(throttle, lim.throttle),
+            clip(elevator, lim.elevator_deg),
+            clip(aileron, lim.aileron_deg),
+            clip(rudder, lim.rudder_deg),
         ]
     }
 

@@ -352,27 +352,7 @@ impl<G: Guidance> Rhs<'_, G> {
         integrators: &[f64; 3],
         refs: &References,
     ) -> (ControlVector, ControlVector) {
-        let eq = &self.llc.equilibrium;
-        let k = &self.llc.gains;
-        let d_alpha = x[idx::ALPHA] - eq.x[idx::ALPHA];
-        let long = [d_alpha, x[idx::Q] - eq.x[idx::Q], integrators[0]];
-        let lat = [
-            x[idx::BETA] - eq.x[idx::BETA],
-            x[idx::P] - eq.x[idx::P],
-            x[idx::R] - eq.x[idx::R],
-            integrators[1],
-            integrators[2],
-        ];
-        let dot3 = |g: &[f64; 3], v: &[f64; 3]| g[0] * v[0] + g[1] * v[1] + g[2] * v[2];
-        let dot5 = |g: &[f64; 5], v: &[f64; 5]| {
-            g[0] * v[0] + g[1] * v[1] + g[2] * v[2] + g[3] * v[3] + g[4] * v[4]
-        };
-        let v = [
-            refs.throttle + eq.u[0],
-            eq.u[1] - dot3(&k.k_long, &long),
-            eq.u[2] - dot5(&k.k_lat[0], &lat),
-            eq.u[3] - dot5(&k.k_lat[1], &lat),
-        ];
+        let v = self.llc.unsaturated_control(x, integrators, refs);
         let lim = channel_limits(self.llc);
         let mut u = v;
         for ((uk, &m), [lo, hi]) in u.iter_mut().zip(&self.ctx.sat).zip(lim) {
