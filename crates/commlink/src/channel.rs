@@ -247,6 +247,14 @@ impl<const N: usize> PacketChannel<N> {
         self.held.map(|h| h.age_s(now_s))
     }
 
+    /// The arrival time (s) of the next message in flight (the earliest),
+    /// `None` when nothing is in flight: the instant a receiver must next
+    /// [`Self::poll`] at.
+    #[must_use]
+    pub fn next_arrival_s(&self) -> Option<f64> {
+        self.in_flight.front().map(|m| m.arrival_s)
+    }
+
     /// The number of messages in flight.
     #[must_use]
     pub fn in_flight(&self) -> usize {
@@ -257,6 +265,12 @@ impl<const N: usize> PacketChannel<N> {
     #[must_use]
     pub const fn stats(&self) -> ChannelStats {
         self.stats
+    }
+
+    /// Replaces the latency model (e.g. for the next Monte Carlo sample's
+    /// nominal latency); nothing else changes and nothing allocates.
+    pub const fn set_latency(&mut self, latency: LatencyModel) {
+        self.settings.latency = latency;
     }
 
     /// Empties the channel and the receiver (keeps the allocation), for the
@@ -280,6 +294,27 @@ mod tests {
 
     fn always_on() -> LinkTrace {
         LinkTrace::from_switches(true, vec![], 100.0).unwrap()
+    }
+
+    #[test]
+    fn next_arrival_and_set_latency() {
+        let trace = always_on();
+        let mut cur = trace.cursor();
+        let mut rng = sample_rng(1, 2);
+        let mut ch = PacketChannel::<1>::new(ChannelSettings {
+            latency: LatencyModel::constant(0.5).unwrap(),
+            ..ChannelSettings::default()
+        })
+        .unwrap();
+        assert_eq!(ch.next_arrival_s(), None);
+        ch.send(1.0, [1.0], &mut cur, &mut rng).unwrap();
+        assert_relative_eq!(ch.next_arrival_s().unwrap(), 1.5);
+        ch.set_latency(LatencyModel::constant(0.1).unwrap());
+        ch.send(1.2, [2.0], &mut cur, &mut rng).unwrap();
+        // The later message with the shorter latency arrives first.
+        assert_relative_eq!(ch.next_arrival_s().unwrap(), 1.3);
+        assert_relative_eq!(ch.poll(1.3).unwrap().payload[0], 2.0);
+        assert_relative_eq!(ch.next_arrival_s().unwrap(), 1.5);
     }
 
     #[test]

@@ -148,6 +148,20 @@ impl LinkTrace {
         }
     }
 
+    /// A cursor already positioned at `t_s` (s) by binary search, for
+    /// queries at times `>= t_s` that start late in a long trace.
+    #[must_use]
+    pub fn cursor_at(&self, t_s: f64) -> TraceCursor<'_> {
+        if t_s.is_nan() {
+            return self.cursor();
+        }
+        TraceCursor {
+            trace: self,
+            count: self.count_until(t_s),
+            last_t_s: t_s,
+        }
+    }
+
     /// The intervals `(start_s, end_s, on)` covering `[0, horizon_s]` in
     /// order (zero-length only for a zero horizon).
     pub fn intervals(&self) -> impl Iterator<Item = (f64, f64, bool)> + '_ {
@@ -295,6 +309,18 @@ mod tests {
 
     fn square() -> LinkTrace {
         LinkTrace::from_switches(true, vec![1.0, 3.0, 3.5], 5.0).unwrap()
+    }
+
+    #[test]
+    fn a_positioned_cursor_agrees_with_the_trace() {
+        let tr = square();
+        for start in [0.0, 0.5, 1.0, 3.2, 4.9] {
+            let mut c = tr.cursor_at(start);
+            for k in 0..40 {
+                let t = start + f64::from(k) * 0.13;
+                assert_eq!(c.is_on(t), tr.is_on(t), "start {start} t {t}");
+            }
+        }
     }
 
     #[test]

@@ -11,6 +11,7 @@ use rcp_metrics::{LinkFamily, Rate};
 use serde_json::json;
 
 use crate::fly_output::{self, TrajectoryFormat};
+use crate::sim_args::StationArgs;
 
 /// Flags of `rpas fly`.
 #[derive(Debug, Args)]
@@ -84,6 +85,10 @@ pub(crate) struct FlyArgs {
     #[arg(long, value_name = "RULE")]
     arrival: Option<String>,
 
+    /// Station timing, frame rate, jitter.
+    #[command(flatten)]
+    station: StationArgs,
+
     /// Benchmark-compatible settings: `aerobench` (on board, capture on the
     /// 1/30 s grid, 5 s flown after the last capture).
     #[arg(long, value_name = "NAME")]
@@ -117,6 +122,7 @@ fn settings(args: &FlyArgs, mission: &Mission) -> Result<SimSettings> {
     if let Some(a) = &args.autonomy {
         s.autonomy = parse_autonomy("--autonomy", a)?;
     }
+    s.station = args.station.station()?;
     if let Some(p) = &args.lost_link {
         s.lost_link = parse_lost_link("--lost-link", p)?;
     }
@@ -205,10 +211,11 @@ pub(crate) fn run(args: &FlyArgs) -> Result<()> {
         }
     }
     let config = format!(
-        "{} / {} / {} rule / continuous station{}",
+        "{} / {} / {} rule / {}{}",
         settings.autonomy.name(),
         settings.lost_link.name(),
         settings.arrival.name(),
+        station_label(settings.station),
         match settings.capture {
             CaptureCheck::Exact => String::new(),
             CaptureCheck::Grid { rate_hz } => format!(" / capture on a {rate_hz} Hz grid"),
@@ -296,4 +303,17 @@ pub(crate) fn run(args: &FlyArgs) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The station in words, for the configuration line.
+fn station_label(station: mission_mc::sim::Station) -> String {
+    match station {
+        mission_mc::sim::Station::Continuous => "continuous station".to_owned(),
+        mission_mc::sim::Station::Sampled(st) => format!(
+            "sampled station at {} Hz, jitter {} {} s",
+            st.frame_rate_hz,
+            st.jitter.name(),
+            st.jitter.width_s()
+        ),
+    }
 }

@@ -11,9 +11,12 @@
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
+use commlink::OvertakingRule;
 use mission_mc::integrate::Method;
 use mission_mc::mission::{Mission, parse_arrival, parse_autonomy, parse_lost_link};
-use mission_mc::sim::{ArrivalRule, Autonomy, CaptureCheck, LostLinkPolicy, SimError};
+use mission_mc::sim::{
+    ArrivalRule, Autonomy, CaptureCheck, Jitter, LostLinkPolicy, SampledStation, SimError, Station,
+};
 use mission_mc::sweep::{LatencyModel, SimRunnerFactory};
 use rcp_metrics::{LinkFamily, Rate};
 
@@ -35,13 +38,122 @@ pub(crate) enum CaptureKind {
     Grid,
 }
 
-/// How the station runs. Only the continuous station is implemented by the
-/// simulator today; the flag is recorded so that manifests stay comparable
-/// once a sampled station lands.
+/// How the station runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub(crate) enum StationKind {
-    /// The controller is a continuous function of the delayed measurements.
+    /// The controller is a continuous function of the delayed measurements
+    /// (the paper).
     Continuous,
+    /// Frames at --frame-rate-hz through packet channels, held on board.
+    Sampled,
+}
+
+/// Latency jitter of the sampled station's frames.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum JitterKind {
+    /// Every frame takes exactly eps.
+    None,
+    /// Uniform on [max(0, eps - W), eps + W], W = --jitter-s.
+    Uniform,
+    /// Normal of mean eps and sd --jitter-s, truncated to 3 sd (and at 0).
+    Normal,
+}
+
+/// What happens to a frame that a newer one overtakes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum OvertakingKind {
+    /// The older frame is discarded.
+    DropStale,
+    /// First in, first out: a frame waits for the one before it.
+    Fifo,
+    /// Every frame is used when it arrives, older after newer.
+    OutOfOrder,
+}
+
+/// The station flags, shared by `rpas fly`, `rpas sweep` and `rpas report`.
+#[derive(Debug, Clone, Args)]
+pub(crate) struct StationArgs {
+    /// Station timing: continuous (the paper) or sampled (frames at
+    /// --frame-rate-hz through packet channels, held on board).
+    #[arg(long, value_enum, default_value_t = StationKind::Continuous)]
+    pub(crate) station: StationKind,
+    /// Frame rate of the sampled station in Hz, in (0, 1000].
+    #[arg(
+        long,
+        value_name = "HZ",
+        default_value_t = 50.0,
+        allow_hyphen_values = true
+    )]
+    pub(crate) frame_rate_hz: f64,
+    /// Latency jitter of each frame (sampled station only).
+    #[arg(long, value_enum, default_value_t = JitterKind::None)]
+    pub(crate) jitter: JitterKind,
+    /// Jitter width in s: the half-width (uniform) or the standard deviation
+    /// (normal), in [0, 1].
+    #[arg(
+        long,
+        value_name = "SECONDS",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
+    pub(crate) jitter_s: f64,
+    /// What happens to a frame overtaken by a newer one (sampled station).
+    #[arg(long, value_enum, default_value_t = OvertakingKind::DropStale)]
+    pub(crate) overtaking: OvertakingKind,
+    /// Under the packet rule, declare the link lost when no command frame
+    /// arrived for this long, s, in (0, 60] (default: 1.5 frame periods
+    /// plus the round-trip jitter spread).
+    #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
+    pub(crate) lost_link_timeout_s: Option<f64>,
+}
+
+impl StationArgs {
+    /// The station these flags select.
+    ///
+    /// # Errors
+    /// A sampled-station flag with the continuous station, or a value out
+    /// of range, naming the flag.
+    pub(crate) fn station(&self) -> Result<Station> {
+        if self.station == StationKind::Continuous {
+            if self.jitter != JitterKind::None || self.jitter_s != 0.0 {
+                bail!(
+                    "--jitter and --jitter-s need --station sampled (the continuous station has constant latencies)"
+                );
+            }
+            if self.lost_link_timeout_s.is_some() {
+                bail!("--lost-link-timeout-s needs --station sampled");
+            }
+            return Ok(Station::Continuous);
+        }
+        let f = self.frame_rate_hz;
+        if !(f > 0.0 && f <= 1000.0) {
+            bail!("--frame-rate-hz must be in (0, 1000] Hz, got {f}");
+        }
+        let w = self.jitter_s;
+        if !(0.0..=1.0).contains(&w) {
+            bail!("--jitter-s must be in [0, 1] s, got {w}");
+        }
+        if let Some(to) = self.lost_link_timeout_s
+            && !(to > 0.0 && to <= 60.0)
+        {
+            bail!("--lost-link-timeout-s must be in (0, 60] s, got {to}");
+        }
+        let jitter = match self.jitter {
+            JitterKind::None => Jitter::None,
+            JitterKind::Uniform => Jitter::Uniform { half_width_s: w },
+            JitterKind::Normal => Jitter::TruncatedNormal { sd_s: w },
+        };
+        Ok(Station::Sampled(SampledStation {
+            frame_rate_hz: f,
+            jitter,
+            overtaking: match self.overtaking {
+                OvertakingKind::DropStale => OvertakingRule::DropStale,
+                OvertakingKind::Fifo => OvertakingRule::Fifo,
+                OvertakingKind::OutOfOrder => OvertakingRule::DeliverOutOfOrder,
+            },
+            lost_link_timeout_s: self.lost_link_timeout_s,
+        }))
+    }
 }
 
 fn autonomy_flag(s: &str) -> std::result::Result<Autonomy, String> {
@@ -77,9 +189,9 @@ pub(crate) struct SimArgs {
     /// (on at downlink and at uplink) (default: the mission's).
     #[arg(long, value_parser = arrival_flag)]
     pub(crate) arrival: Option<ArrivalRule>,
-    /// Station timing.
-    #[arg(long, value_enum, default_value_t = StationKind::Continuous)]
-    pub(crate) station: StationKind,
+    /// Station timing, frame rate, jitter.
+    #[command(flatten)]
+    pub(crate) station: StationArgs,
     /// Latency model: symmetric (eps each way, the paper), round-trip
     /// (eps/2 each way), uplink-only or downlink-only.
     #[arg(long, value_parser = latency_flag, default_value = "symmetric")]
@@ -184,6 +296,7 @@ impl SimArgs {
                 rate_hz: self.capture_grid_hz,
             },
         };
+        s.station = self.station.station()?;
         s.fly_after_completion_s = self.fly_after_completion_s;
         s.max_steps = self.max_steps;
         f.latency = self.latency_model;

@@ -137,3 +137,52 @@ fn missions_lists_the_presets() {
         .collect();
     assert_eq!(names, ["aerobench-waypoint", "paper-s1", "paper-s2"]);
 }
+
+#[test]
+fn fly_with_a_sampled_station_names_it_and_checks_its_flags() {
+    let (code, out, err) = rpas(&[
+        "fly",
+        "--mission",
+        "paper-s2",
+        "--latency",
+        "0.03",
+        "--station",
+        "sampled",
+        "--frame-rate-hz",
+        "100",
+        "--jitter",
+        "normal",
+        "--jitter-s",
+        "0.005",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(out.trim()).unwrap();
+    let config = v["configuration"].as_str().unwrap();
+    assert!(
+        config.contains("sampled station at 100 Hz, jitter normal 0.005 s"),
+        "{config}"
+    );
+    assert_eq!(v["success"], true, "{out}");
+    for (args, needle) in [
+        (
+            vec!["--jitter", "uniform", "--jitter-s", "0.01"],
+            "--jitter",
+        ),
+        (vec!["--lost-link-timeout-s", "1"], "--lost-link-timeout-s"),
+        (
+            vec!["--station", "sampled", "--frame-rate-hz", "0"],
+            "--frame-rate-hz",
+        ),
+        (
+            vec!["--station", "sampled", "--jitter-s", "-1"],
+            "--jitter-s",
+        ),
+    ] {
+        let mut all = vec!["fly", "--mission", "paper-s2"];
+        all.extend(args);
+        let (code, _, err) = rpas(&all);
+        assert_eq!(code, 2, "{all:?}");
+        assert!(err.contains(needle), "{all:?}: {err}");
+    }
+}

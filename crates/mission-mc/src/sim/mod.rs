@@ -42,7 +42,10 @@ mod settings;
 
 use std::collections::VecDeque;
 
-use commlink::{LinkModel, LinkTrace, MarkovLink, StartState, Substream, substream_rng};
+use commlink::{
+    ChannelSettings, DeliveryRule, LinkModel, LinkTrace, MarkovLink, PacketChannel, SampleRng,
+    StartState, Substream, substream_rng,
+};
 use f16_control::autopilot::flight_path_angle;
 use f16_control::{
     Autopilot, AutopilotError, LowLevelController, References, Waypoint, WaypointAutopilot,
@@ -50,7 +53,10 @@ use f16_control::{
 use f16_dynamics::{ControlVector, Envelope, EnvelopeViolation, F16, NUM_STATES, StateVector, idx};
 
 pub use outcome::{FailureReason, Outcome, RunSummary};
-pub use settings::{ArrivalRule, Autonomy, CaptureCheck, LostLinkPolicy, SimSettings};
+pub use settings::{
+    ArrivalRule, Autonomy, CaptureCheck, Jitter, LostLinkPolicy, SampledStation, SimSettings,
+    Station,
+};
 
 use crate::integrate::{Method, Segment, Step, dopri5_step, rk4_step};
 use crate::mission::{Airspace, Mission};
@@ -274,6 +280,70 @@ struct Ctx {
     dy0: [f64; 3],
     /// Saturation modes of the applied command's channels.
     sat: [Sat; 4],
+    /// The sampled station runs: the station's side is the held frame.
+    sampled: bool,
+    /// The command frame the on-board receiver holds (sampled station): the
+    /// surface and throttle command, the references it was computed for and
+    /// the station's integrators then.
+    frame_u: ControlVector,
+    frame_refs: References,
+    frame_e: [f64; 3],
+    /// When the held command frame arrived (s).
+    frame_arrival_s: f64,
+}
+
+/// Numbers in a telemetry frame: the 13 states and the measured
+/// `(Nz, ps, Ny + r)`.
+const TELEMETRY: usize = NUM_STATES + 3;
+/// Numbers in a command frame: the command, the references and the
+/// station's integrators.
+const COMMAND: usize = 11;
+
+/// The sampled station's machinery, allocated once per simulator.
+#[derive(Debug, Clone)]
+struct Frames {
+    down: PacketChannel<TELEMETRY>,
+    up: PacketChannel<COMMAND>,
+    /// Largest number of frames the channels hold in flight.
+    capacity: usize,
+}
+
+/// The sampled station of one run.
+struct Sampled<'a> {
+    st: SampledStation,
+    frames: &'a mut Frames,
+    /// Latency streams: uplink, downlink.
+    rngs: [SampleRng; 2],
+    station: StationState,
+}
+
+/// Frames the channels hold in flight, each way, at `frame_rate_hz`: room
+/// for latencies up to 2 s.
+fn frame_capacity(frame_rate_hz: f64) -> usize {
+    let n = (frame_rate_hz * 2.0).ceil() + 4.0;
+    if n.is_finite() && n > 0.0 && n < 1e7 {
+        #[allow(
+            clippy::cast_possible_truncation,
+            clippy::cast_sign_loss,
+            reason = "checked finite, positive and small just above"
+        )]
+        {
+            n as usize
+        }
+    } else {
+        8
+    }
+}
+
+/// The station's own state under the sampled station.
+#[derive(Debug, Clone, Copy)]
+struct StationState {
+    /// Integrators (remote piloting), rectangle rule over frames.
+    e: [f64; 3],
+    /// Sample time of the last frame processed (s), NaN before the first.
+    last_sample_s: f64,
+    /// The waypoint the station flies to.
+    target: usize,
 }
 
 /// The dense-output history of the run.
@@ -376,6 +446,9 @@ impl<G: Guidance> Rhs<'_, G> {
         x: &StateVector,
     ) -> (ControlVector, References, ControlVector) {
         let c = self.ctx;
+        if c.sampled {
+            return (c.frame_u, c.frame_refs, NO_LAW);
+        }
         if c.d_s <= 0.0 {
             let refs = self.guidance.references(c.tgt_now, x);
             let i = [y[I0], y[I0 + 1], y[I0 + 2]];
@@ -446,7 +519,7 @@ impl<G: Guidance> Rhs<'_, G> {
                 (u, refs, refs, None, v)
             }
             Autonomy::RemotePilot => {
-                let now_refs = if c.d_s <= 0.0 && c.link_ok {
+                let now_refs = if (c.d_s <= 0.0 && c.link_ok) || c.sampled {
                     None
                 } else {
                     Some(self.guidance.references(c.tgt_now, &x))
@@ -472,9 +545,16 @@ impl<G: Guidance> Rhs<'_, G> {
         let d = self.model.derivatives(&x, &u);
         let (ps, ny_r) = self.llc.measured_ps_nyr(&x, &d);
         dy[..NUM_STATES].copy_from_slice(&d.xdot);
-        dy[I0] = d.nz_g - d_i_refs.nz_g;
-        dy[I0 + 1] = ps - d_i_refs.ps_radps;
-        dy[I0 + 2] = ny_r - d_i_refs.ny_r;
+        if c.sampled && self.autonomy == Autonomy::RemotePilot {
+            // The station's integrators are discrete, in the station.
+            dy[I0] = 0.0;
+            dy[I0 + 1] = 0.0;
+            dy[I0 + 2] = 0.0;
+        } else {
+            dy[I0] = d.nz_g - d_i_refs.nz_g;
+            dy[I0 + 1] = ps - d_i_refs.ps_radps;
+            dy[I0 + 2] = ny_r - d_i_refs.ny_r;
+        }
         if let Some(lr) = fallback {
             dy[F0] = d.nz_g - lr.nz_g;
             dy[F0 + 1] = ps - lr.ps_radps;
@@ -484,10 +564,15 @@ impl<G: Guidance> Rhs<'_, G> {
             dy[F0 + 1] = 0.0;
             dy[F0 + 2] = 0.0;
         }
+        let integrators = if c.sampled && self.autonomy == Autonomy::RemotePilot {
+            c.frame_e
+        } else {
+            i
+        };
         Aux {
             u,
             refs: refs_flown,
-            integrators: i,
+            integrators,
             v,
         }
     }
@@ -511,6 +596,10 @@ pub struct Simulator<G = WaypointGuidance> {
     trace: LinkTrace,
     hist: History,
     captures_s: Vec<f64>,
+    frames: Option<Frames>,
+    /// A link that is always on (the sampled station's channels under the
+    /// paper's rule, where the mask acts at application instead).
+    always_on: LinkTrace,
 }
 
 /// Largest step of the exact capture root search, s (its tolerance).
@@ -550,6 +639,26 @@ impl<G: Guidance> Simulator<G> {
         settings.validate()?;
         let mut hist = History::default();
         hist.segs.reserve(4096);
+        let horizon = mission.time_limit_s + settings.fly_after_completion_s + 1.0;
+        let always_on = LinkTrace::from_switches(true, Vec::new(), horizon)?;
+        let frames = match settings.station {
+            Station::Sampled(st) => {
+                // Frames in flight at latencies up to 2 s each way.
+                let capacity = frame_capacity(st.frame_rate_hz);
+                let ch = ChannelSettings {
+                    overtaking: st.overtaking,
+                    max_in_flight: capacity,
+                    delivery: DeliveryRule::OnAtSend,
+                    ..ChannelSettings::default()
+                };
+                Some(Frames {
+                    down: PacketChannel::new(ch)?,
+                    up: PacketChannel::new(ch)?,
+                    capacity,
+                })
+            }
+            Station::Continuous => None,
+        };
         Ok(Self {
             settings,
             model: F16::with_aero(mission.aero),
@@ -565,6 +674,8 @@ impl<G: Guidance> Simulator<G> {
             trace: LinkTrace::default(),
             hist,
             captures_s: Vec::with_capacity(mission.waypoints.len()),
+            frames,
+            always_on,
         })
     }
 
@@ -627,12 +738,20 @@ impl<G: Guidance> Simulator<G> {
         let mut trace = std::mem::take(&mut self.trace);
         let horizon = self.time_limit_s + self.settings.fly_after_completion_s + 1.0;
         let r = link.sample_trace_into(horizon, &mut rng, &mut trace);
-        let out = r.map(|()| self.run(&trace, eps_up_s, eps_down_s, trajectory));
+        let rngs = [
+            substream_rng(master_seed, sample_index, Substream::UPLINK),
+            substream_rng(master_seed, sample_index, Substream::DOWNLINK),
+        ];
+        let out = r
+            .map_err(SimError::from)
+            .and_then(|()| self.run(&trace, eps_up_s, eps_down_s, rngs, trajectory));
         self.trace = trace;
-        Ok(out?)
+        out
     }
 
-    /// Flies the mission over a given link trace (deterministic).
+    /// Flies the mission over a given link trace (deterministic; a sampled
+    /// station's latency jitter is drawn from the streams of sample 0 of
+    /// master seed 0).
     ///
     /// # Errors
     /// [`SimError`] naming a latency when out of range.
@@ -645,7 +764,78 @@ impl<G: Guidance> Simulator<G> {
     ) -> Result<RunSummary, SimError> {
         check_latency("eps_up_s", eps_up_s)?;
         check_latency("eps_down_s", eps_down_s)?;
-        Ok(self.run(trace, eps_up_s, eps_down_s, trajectory))
+        let rngs = [
+            substream_rng(0, 0, Substream::UPLINK),
+            substream_rng(0, 0, Substream::DOWNLINK),
+        ];
+        self.run(trace, eps_up_s, eps_down_s, rngs, trajectory)
+    }
+
+    /// Sets the sampled station's channels up for a run, checking that the
+    /// latencies fit the frame buffers.
+    fn setup_frames(
+        &mut self,
+        eps_up_s: f64,
+        eps_down_s: f64,
+    ) -> Result<Option<(SampledStation, Frames)>, SimError> {
+        let Station::Sampled(st) = self.settings.station else {
+            return Ok(None);
+        };
+        let Some(mut fr) = self.frames.take() else {
+            return Ok(None);
+        };
+        let up = st.jitter.latency_model(eps_up_s)?;
+        let down = st.jitter.latency_model(eps_down_s)?;
+        for (field, model) in [("eps_up_s", up), ("eps_down_s", down)] {
+            let hi = model.bounds_s().1;
+            if st.frame_rate_hz * hi + 2.0 > fr.capacity as f64 {
+                self.frames = Some(fr);
+                return Err(SimError::Setting {
+                    field,
+                    value: hi,
+                    allowed: "at most 2 s (largest draw, jitter included) with the sampled station",
+                });
+            }
+        }
+        fr.up.reset();
+        fr.down.reset();
+        fr.up.set_latency(up);
+        fr.down.set_latency(down);
+        Ok(Some((st, fr)))
+    }
+
+    fn run(
+        &mut self,
+        trace: &LinkTrace,
+        eps_up_s: f64,
+        eps_down_s: f64,
+        rngs: [SampleRng; 2],
+        traj: Option<&mut Trajectory>,
+    ) -> Result<RunSummary, SimError> {
+        let remote = self.settings.autonomy != Autonomy::Onboard;
+        let frames = if remote {
+            self.setup_frames(eps_up_s, eps_down_s)?
+        } else {
+            None
+        };
+        match frames {
+            Some((st, mut fr)) => {
+                let mut sampled = Sampled {
+                    st,
+                    frames: &mut fr,
+                    rngs,
+                    station: StationState {
+                        e: [0.0; 3],
+                        last_sample_s: f64::NAN,
+                        target: 0,
+                    },
+                };
+                let out = self.run_inner(trace, eps_up_s, eps_down_s, Some(&mut sampled), traj);
+                self.frames = Some(fr);
+                Ok(out)
+            }
+            None => Ok(self.run_inner(trace, eps_up_s, eps_down_s, None, traj)),
+        }
     }
 
     fn rhs<'a>(&'a self, ctx: &'a Ctx, c0: ControlVector) -> Rhs<'a, G> {
@@ -813,17 +1003,25 @@ impl<G: Guidance> Simulator<G> {
         clippy::too_many_lines,
         reason = "the event loop reads best in one piece"
     )]
-    fn run(
+    fn run_inner(
         &mut self,
         trace: &LinkTrace,
         eps_up_s: f64,
         eps_down_s: f64,
+        mut smp: Option<&mut Sampled<'_>>,
         mut traj: Option<&mut Trajectory>,
     ) -> RunSummary {
         let autonomy = self.settings.autonomy;
         let remote = autonomy != Autonomy::Onboard;
-        let d_s = if remote { eps_up_s + eps_down_s } else { 0.0 };
-        let (eps_up_s, eps_down_s) = if remote {
+        let is_sampled = smp.is_some();
+        // The continuous station's delay machinery (history, delayed
+        // events); the sampled station's delays live in its channels.
+        let d_s = if remote && !is_sampled {
+            eps_up_s + eps_down_s
+        } else {
+            0.0
+        };
+        let (eps_up_s, eps_down_s) = if remote && !is_sampled {
             (eps_up_s, eps_down_s)
         } else {
             (0.0, 0.0)
@@ -856,13 +1054,43 @@ impl<G: Guidance> Simulator<G> {
             level_vt_ftps: self.x0[idx::VT],
             dy0,
             sat: [Sat::Free; 4],
+            sampled: is_sampled,
+            frame_u: c0,
+            frame_refs: ref0,
+            frame_e: [0.0; 3],
+            frame_arrival_s: 0.0,
         };
+        // Sampled station: frame period, the packet rule's lost-link
+        // timeout, the smallest downlink latency (frames arriving by
+        // `t + min_down` can be processed at `t`: no later frame overtakes
+        // them).
+        let (period_s, timeout_s, min_down_s, packet_frames) = match smp.as_deref() {
+            Some(sm) => {
+                let (ulo, uhi) = sm.frames.up.settings().latency.bounds_s();
+                let (dlo, dhi) = sm.frames.down.settings().latency.bounds_s();
+                let period = 1.0 / sm.st.frame_rate_hz;
+                let timeout = sm
+                    .st
+                    .lost_link_timeout_s
+                    .unwrap_or(1.5 * period + (uhi + dhi - ulo - dlo));
+                // Before the first frame can arrive the pre-history holds.
+                ctx.frame_arrival_s = uhi + dhi;
+                (
+                    period,
+                    timeout,
+                    dlo,
+                    self.settings.arrival == ArrivalRule::Packet,
+                )
+            }
+            None => (f64::INFINITY, f64::INFINITY, 0.0, false),
+        };
+        let mut next_frame_k = 0.0_f64;
         // Mask event shifts: uplink view X(t - shift_up), downlink X(t - D).
         let packet = self.settings.arrival == ArrivalRule::Packet;
         let shift_up = if packet { eps_up_s } else { 0.0 };
         let sw = trace.switches_s();
         let (mut i_up, mut i_down) = (0usize, if packet { 0 } else { sw.len() });
-        if !remote {
+        if !remote || packet_frames {
             i_up = sw.len();
             i_down = sw.len();
         }
@@ -951,7 +1179,25 @@ impl<G: Guidance> Simulator<G> {
                 }
                 changed = true;
             }
-            let ok = !remote || (ctx.up_on && ctx.down_on);
+            if let Some(sm) = smp.as_deref_mut() {
+                changed |= self.frame_events(
+                    sm,
+                    trace,
+                    &mut ctx,
+                    c0,
+                    t,
+                    &y,
+                    period_s,
+                    min_down_s,
+                    &mut next_frame_k,
+                    &mut evals,
+                );
+            }
+            let ok = if packet_frames {
+                t < ctx.frame_arrival_s + timeout_s
+            } else {
+                !remote || (ctx.up_on && ctx.down_on)
+            };
             if ok != ctx.link_ok {
                 if !ok {
                     // Link lost at t: hold what was arriving, set fallback.
@@ -1050,6 +1296,22 @@ impl<G: Guidance> Simulator<G> {
                     if e > t {
                         t_stop = t_stop.min(e);
                     }
+                }
+            }
+            if let Some(sm) = smp.as_deref() {
+                t_stop = t_stop.min(next_frame_k * period_s);
+                for a in [
+                    sm.frames.up.next_arrival_s(),
+                    sm.frames.down.next_arrival_s(),
+                ]
+                .into_iter()
+                .flatten()
+                {
+                    t_stop = t_stop.min(a);
+                }
+                let lost_at = ctx.frame_arrival_s + timeout_s;
+                if packet_frames && lost_at > t {
+                    t_stop = t_stop.min(lost_at);
                 }
             }
             if let Some(cs) = capture_stop {
@@ -1272,6 +1534,133 @@ impl<G: Guidance> Simulator<G> {
                 h = (if land && h_try < h { h } else { h_try * fac }).min(h_max);
             }
         }
+    }
+
+    /// The sampled station's events at `t`, in this order until nothing
+    /// more happens: the telemetry frame due at `t` is sampled (with the
+    /// command held just before `t`) and sent down; the station processes,
+    /// in arrival order, every telemetry frame arriving by `t + min_down`
+    /// (no later frame can overtake those) and sends its command frame up
+    /// at the telemetry's arrival instant; command frames arriving by `t`
+    /// are handed to the on-board receiver. Returns whether the held
+    /// command changed.
+    #[allow(clippy::too_many_arguments, reason = "internal event helper")]
+    fn frame_events(
+        &self,
+        sm: &mut Sampled<'_>,
+        trace: &LinkTrace,
+        ctx: &mut Ctx,
+        c0: ControlVector,
+        t: f64,
+        y: &SimState,
+        period_s: f64,
+        min_down_s: f64,
+        next_frame_k: &mut f64,
+        evals: &mut u64,
+    ) -> bool {
+        let mut changed = false;
+        let packet = self.settings.arrival == ArrivalRule::Packet;
+        // Under the paper's rule every frame flies; the mask acts at
+        // application. Under the packet rule the link decides per frame.
+        let mut link = if packet {
+            trace.cursor_at(t)
+        } else {
+            self.always_on.cursor()
+        };
+        loop {
+            let mut progressed = false;
+            if *next_frame_k * period_s <= t {
+                let x = aircraft(y);
+                let mut dy = [0.0; SIM_STATES];
+                let a = self.rhs(ctx, c0).eval(t, y, &mut dy);
+                let d = self.model.derivatives(&x, &a.u);
+                let (ps, ny_r) = self.llc.measured_ps_nyr(&x, &d);
+                *evals += 2;
+                let mut frame = [0.0; TELEMETRY];
+                frame[..NUM_STATES].copy_from_slice(&x);
+                frame[NUM_STATES] = d.nz_g;
+                frame[NUM_STATES + 1] = ps;
+                frame[NUM_STATES + 2] = ny_r;
+                // The buffers are sized for the latencies (checked at the
+                // start of the run): a full buffer cannot happen; a lost
+                // send is a lost frame.
+                let _ = sm.frames.down.send(t, frame, &mut link, &mut sm.rngs[1]);
+                *next_frame_k += 1.0;
+                progressed = true;
+            }
+            while let Some(a) = sm.frames.down.next_arrival_s() {
+                if a > t + min_down_s {
+                    break;
+                }
+                let before = sm.frames.down.held().map(|h| h.sent_s);
+                let Some(held) = sm.frames.down.poll(a).copied() else {
+                    continue;
+                };
+                #[allow(clippy::float_cmp, reason = "identity of the held frame")]
+                if before == Some(held.sent_s) {
+                    continue;
+                }
+                let cmd = self.station_frame(&mut sm.station, &held.payload, held.sent_s);
+                let _ = sm.frames.up.send(a, cmd, &mut link, &mut sm.rngs[0]);
+                progressed = true;
+            }
+            if sm.frames.up.next_arrival_s().is_some_and(|a| a <= t) {
+                if let Some(h) = sm.frames.up.poll(t).copied() {
+                    let p = h.payload;
+                    ctx.frame_u = [p[0], p[1], p[2], p[3]];
+                    ctx.frame_refs = References {
+                        nz_g: p[4],
+                        ps_radps: p[5],
+                        ny_r: p[6],
+                        throttle: p[7],
+                    };
+                    ctx.frame_e = [p[8], p[9], p[10]];
+                    ctx.frame_arrival_s = t;
+                    changed = true;
+                }
+                progressed = true;
+            }
+            if !progressed {
+                return changed;
+            }
+        }
+    }
+
+    /// The station's work on one telemetry frame (sampled at `sent_s`):
+    /// advance its target if the frame shows the capture, compute the
+    /// references, and under remote piloting update its integrators by the
+    /// rectangle rule and compute the saturated command.
+    fn station_frame(
+        &self,
+        st: &mut StationState,
+        frame: &[f64; TELEMETRY],
+        sent_s: f64,
+    ) -> [f64; COMMAND] {
+        let mut x = [0.0; NUM_STATES];
+        x.copy_from_slice(&frame[..NUM_STATES]);
+        if st.target < self.waypoints.len()
+            && self.slant_ft(st.target, &frame[..NUM_STATES]) < self.capture_range_ft
+        {
+            st.target += 1;
+        }
+        let refs = self.guidance.references(st.target, &x);
+        let mut out = [0.0; COMMAND];
+        if self.settings.autonomy == Autonomy::RemotePilot {
+            let dt = if st.last_sample_s.is_nan() {
+                0.0
+            } else {
+                (sent_s - st.last_sample_s).max(0.0)
+            };
+            st.e[0] += dt * (frame[NUM_STATES] - refs.nz_g);
+            st.e[1] += dt * (frame[NUM_STATES + 1] - refs.ps_radps);
+            st.e[2] += dt * (frame[NUM_STATES + 2] - refs.ny_r);
+            let u = self.llc.control(&x, &st.e, &refs);
+            out[..4].copy_from_slice(&u);
+        }
+        st.last_sample_s = sent_s;
+        out[4..8].copy_from_slice(&refs.to_array());
+        out[8..].copy_from_slice(&st.e);
+        out
     }
 
     /// The right-hand side at `(t, y)` into `f0` after setting the

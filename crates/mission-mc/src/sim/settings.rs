@@ -1,6 +1,7 @@
 //! Settings of the simulator: where the link sits, what happens when it is
 //! lost, which instants must be "on", integration and capture options.
 
+use commlink::OvertakingRule;
 use rcp_metrics::LinkFamily;
 
 use crate::integrate::Method;
@@ -107,6 +108,139 @@ pub enum CaptureCheck {
     },
 }
 
+/// Latency jitter of the sampled station's frames: each frame's one-way
+/// latency is drawn around the nominal latency `eps` of its direction (from
+/// `commlink::LatencyModel`, one draw per frame on the sample's
+/// `Substream::UPLINK` / `Substream::DOWNLINK` streams).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Jitter {
+    /// Every frame takes exactly `eps`. The default.
+    #[default]
+    None,
+    /// Uniform on `[max(0, eps - half_width_s), eps + half_width_s]` (s).
+    Uniform {
+        /// Half-width of the interval, s.
+        half_width_s: f64,
+    },
+    /// A normal of mean `eps` and standard deviation `sd_s` (s), truncated
+    /// to `[max(0, eps - 3 sd_s), eps + 3 sd_s]`.
+    TruncatedNormal {
+        /// Standard deviation, s.
+        sd_s: f64,
+    },
+}
+
+impl Jitter {
+    /// The name used in flags and output.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::None => "none",
+            Self::Uniform { .. } => "uniform",
+            Self::TruncatedNormal { .. } => "normal",
+        }
+    }
+
+    /// The jitter's width parameter (s): the half-width or the standard
+    /// deviation, 0 for none.
+    #[must_use]
+    pub const fn width_s(self) -> f64 {
+        match self {
+            Self::None => 0.0,
+            Self::Uniform { half_width_s } => half_width_s,
+            Self::TruncatedNormal { sd_s } => sd_s,
+        }
+    }
+
+    /// The latency model of one direction with nominal latency `eps_s` (s).
+    ///
+    /// # Errors
+    /// [`SimError::Setting`] if the model cannot be built (a width that is
+    /// not finite).
+    pub fn latency_model(self, eps_s: f64) -> Result<commlink::LatencyModel, SimError> {
+        use commlink::LatencyModel;
+        let bad = |_| SimError::Setting {
+            field: "jitter_s",
+            value: self.width_s(),
+            allowed: "finite and in [0, 1] s",
+        };
+        match self {
+            Self::None => LatencyModel::constant(eps_s).map_err(bad),
+            Self::Uniform { half_width_s } => {
+                LatencyModel::uniform((eps_s - half_width_s).max(0.0), eps_s + half_width_s)
+                    .map_err(bad)
+            }
+            Self::TruncatedNormal { sd_s } if sd_s > 0.0 => {
+                LatencyModel::truncated_normal(commlink::TruncatedNormal {
+                    mean_s: eps_s,
+                    sd_s,
+                    min_s: (eps_s - 3.0 * sd_s).max(0.0),
+                    max_s: eps_s + 3.0 * sd_s,
+                })
+                .map_err(bad)
+            }
+            Self::TruncatedNormal { .. } => LatencyModel::constant(eps_s).map_err(bad),
+        }
+    }
+}
+
+/// A station that runs at a frame rate: telemetry frames are sampled on
+/// board at `t_k = k / frame_rate_hz`, each frame crosses the link as a
+/// packet through a `commlink::PacketChannel` (downlink, then the station's
+/// command frame uplink), and the on-board receiver holds the last command
+/// frame that arrived (zero-order hold). See `docs/simulator.md`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SampledStation {
+    /// Frame rate, Hz.
+    pub frame_rate_hz: f64,
+    /// Latency jitter of each frame, both directions.
+    pub jitter: Jitter,
+    /// What happens to a frame overtaken by a newer one (possible with
+    /// jitter). By default, this is [`OvertakingRule::DropStale`].
+    pub overtaking: OvertakingRule,
+    /// Under [`ArrivalRule::Packet`], the on-board side declares the link
+    /// lost when no command frame has arrived for this long (s); `None`: the
+    /// default `1.5 / frame_rate_hz` plus the spread of the round-trip
+    /// latency (so that a single lost frame trips it, and jitter alone
+    /// never does).
+    pub lost_link_timeout_s: Option<f64>,
+}
+
+impl SampledStation {
+    /// A station at `frame_rate_hz` (Hz), no jitter, default timeout.
+    #[must_use]
+    pub const fn at(frame_rate_hz: f64) -> Self {
+        Self {
+            frame_rate_hz,
+            jitter: Jitter::None,
+            overtaking: OvertakingRule::DropStale,
+            lost_link_timeout_s: None,
+        }
+    }
+}
+
+/// How the remote pilot station runs.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Station {
+    /// The paper's: the station's controller is a continuous function of
+    /// the delayed measurements, with constant latencies. The default.
+    #[default]
+    Continuous,
+    /// Frames at a frame rate through packet channels.
+    Sampled(SampledStation),
+}
+
+impl Station {
+    /// The name used in flags and output.
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Continuous => "continuous",
+            Self::Sampled(_) => "sampled",
+        }
+    }
+}
+
 /// The settings of a [`crate::sim::Simulator`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimSettings {
@@ -117,6 +251,8 @@ pub struct SimSettings {
     pub lost_link: LostLinkPolicy,
     /// Which instants must be on. By default, this is [`ArrivalRule::Paper`].
     pub arrival: ArrivalRule,
+    /// How the station runs. By default, this is [`Station::Continuous`].
+    pub station: Station,
     /// The integrator. By default, this is [`Method::default`]
     /// (Dormand-Prince, `rtol = atol = 1e-8`).
     pub method: Method,
@@ -141,6 +277,7 @@ impl Default for SimSettings {
             autonomy: Autonomy::RemotePilot,
             lost_link: LostLinkPolicy::ZeroCommands,
             arrival: ArrivalRule::Paper,
+            station: Station::Continuous,
             method: Method::default(),
             capture: CaptureCheck::Exact,
             link_family: LinkFamily::paper(),
@@ -209,6 +346,20 @@ impl SimSettings {
                 self.fly_after_completion_s,
                 "in [0, 3600] s",
             );
+        }
+        if let Station::Sampled(st) = self.station {
+            if !(st.frame_rate_hz > 0.0 && st.frame_rate_hz <= 1000.0) {
+                return bad("frame_rate_hz", st.frame_rate_hz, "in (0, 1000] Hz");
+            }
+            let w = st.jitter.width_s();
+            if !(0.0..=1.0).contains(&w) {
+                return bad("jitter_s", w, "in [0, 1] s");
+            }
+            if let Some(to) = st.lost_link_timeout_s
+                && !(to > 0.0 && to <= 60.0)
+            {
+                return bad("lost_link_timeout_s", to, "in (0, 60] s");
+            }
         }
         if self.max_steps == 0 {
             return bad("max_steps", 0.0, "at least 1");

@@ -27,7 +27,7 @@ use super::{FailureReason, RunnerError, RunnerFactory, SampleResult, SampleRunne
 use crate::integrate::Method;
 use crate::mission::Mission;
 use crate::sim::{
-    self, CaptureCheck, Outcome, RunSummary, SimError, SimSettings, Simulator, Trajectory,
+    self, CaptureCheck, Outcome, RunSummary, SimError, SimSettings, Simulator, Station, Trajectory,
 };
 
 /// How the sweep's one-way latency `eps` maps to the uplink and downlink
@@ -204,7 +204,7 @@ impl RunnerFactory for SimRunnerFactory {
             "autonomy": s.autonomy.name(),
             "lost_link": s.lost_link.name(),
             "arrival": s.arrival.name(),
-            "station": "continuous",
+            "station": station_json(s.station),
             "latency_model": self.latency.name(),
             "cycle_rate_per_s": self.cycle_rate_per_s(),
             "mean_outage_s": self.mean_outage_s(),
@@ -321,6 +321,21 @@ impl SampleRunner for SimRunner {
     fn run(&mut self, sample: &SampleSpec) -> Result<SampleResult, RunnerError> {
         let summary = self.fly_summary(sample)?;
         Ok(self.result_of(&summary))
+    }
+}
+
+/// The station as manifest JSON.
+fn station_json(station: Station) -> serde_json::Value {
+    match station {
+        Station::Continuous => json!("continuous"),
+        Station::Sampled(st) => json!({
+            "station": "sampled",
+            "frame_rate_hz": st.frame_rate_hz,
+            "jitter": st.jitter.name(),
+            "jitter_s": st.jitter.width_s(),
+            "overtaking": format!("{:?}", st.overtaking),
+            "lost_link_timeout_s": st.lost_link_timeout_s,
+        }),
     }
 }
 
