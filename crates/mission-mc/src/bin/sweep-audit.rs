@@ -11,9 +11,10 @@
 //! - `audit --samples N`: the accuracy audit of issue 7: every sample flown
 //!   with the default tolerance and with a tenfold tighter one; outcomes
 //!   must be equal and completion times within 1 ms, except for borderline
-//!   runs (closest approach within 1 ft of the capture range, a capture at
-//!   a closing speed below 1 ft/s, or a failure within 1 ms of the time
-//!   limit), which are counted and listed.
+//!   runs (closest approach to the first waypoint not captured within 1 ft
+//!   of the capture range, a capture at a closing speed below 1 ft/s, or a
+//!   completion or a departure from the envelope within 1 ms before the
+//!   time limit), which are counted and listed.
 
 use std::time::Instant;
 
@@ -41,6 +42,10 @@ struct Cli {
     /// Autonomy split (default: the mission's).
     #[arg(long, global = true)]
     autonomy: Option<String>,
+    /// Dormand-Prince rtol = atol of the default settings (default: the
+    /// simulator's default).
+    #[arg(long, global = true)]
+    tol: Option<f64>,
     #[command(subcommand)]
     mode: Mode,
 }
@@ -79,6 +84,18 @@ enum Mode {
         #[arg(long, default_value_t = 0.001)]
         eps_step: f64,
     },
+    /// One sample flown at tolerances 1e-5 .. 1e-11: outcome, capture times
+    /// and steps, to see which tolerance a result has converged at.
+    Converge {
+        /// Sample index.
+        #[arg(long)]
+        index: u64,
+        /// Also fly at 1e-11 with the initial airspeed scaled by
+        /// `1 + perturb`: the mission's own sensitivity, to compare with the
+        /// tolerance's effect.
+        #[arg(long)]
+        perturb: Option<f64>,
+    },
     /// Default tolerance vs a tenfold tighter one.
     Audit {
         /// Samples.
@@ -95,6 +112,16 @@ fn factory(cli: &Cli) -> Result<SimRunnerFactory> {
     let mut f = SimRunnerFactory::new(mission);
     if let Some(a) = &cli.autonomy {
         f.settings.autonomy = mission_mc::mission::parse_autonomy("--autonomy", a)?;
+    }
+    if let Some(tol) = cli.tol {
+        if let Method::Dopri5 { h_max_s, .. } = f.settings.method {
+            f.settings.method = Method::Dopri5 {
+                rtol: tol,
+                atol: tol,
+                h_max_s,
+            };
+        }
+        f.settings.validate().context("--tol")?;
     }
     Ok(f)
 }
@@ -156,6 +183,9 @@ fn main() -> Result<()> {
             let evals: u64 = rows.iter().map(|x| x.2.rhs_evaluations).sum();
             let acc: u64 = rows.iter().map(|x| x.2.steps_accepted).sum();
             let rej: u64 = rows.iter().map(|x| x.2.steps_rejected).sum();
+            let redone: u64 = rows.iter().map(|x| x.2.steps_redone).sum();
+            let passes: u64 = rows.iter().map(|x| x.2.corrector_passes).sum();
+            let search: u64 = rows.iter().map(|x| x.2.event_search_evaluations).sum();
             let succ = rows.iter().filter(|x| x.2.outcome.is_success()).count();
             let sim_time: f64 = rows
                 .iter()
@@ -177,6 +207,17 @@ fn main() -> Result<()> {
                 sim_time / samples as f64,
                 1e9 * total_s / evals as f64,
                 evals as f64 / sim_time
+            );
+            // Dormand-Prince: 6 new evaluations per attempted step (FSAL).
+            let share = |n: u64| 100.0 * n as f64 / evals as f64;
+            println!(
+                "  evaluations: accepted steps {:.1}%, rejected steps {:.1}%, steps redone at events {:.1}%, corrector passes {:.1}%, saturation-switch search {:.1}%, other {:.1}%",
+                share(6 * acc),
+                share(6 * rej),
+                share(6 * redone),
+                share(6 * passes),
+                share(search),
+                100.0 - share(6 * (acc + rej + redone + passes) + search)
             );
             rows.sort_by(|a, b| b.0.total_cmp(&a.0));
             let top: f64 = rows.iter().take(rows.len() / 100 + 1).map(|x| x.0).sum();
@@ -260,6 +301,79 @@ fn main() -> Result<()> {
                 );
             }
         }
+        Mode::Converge { index, perturb } => {
+            let spec = Design::default().spec(cli.seed, index)?;
+            println!(
+                "sample i={index} P_A={:.3} eps={:.3} mission={} autonomy={}",
+                spec.p_a,
+                spec.eps_s,
+                cli.mission,
+                f.settings.autonomy.name()
+            );
+            let mut trajs: Vec<Vec<[f64; 13]>> = Vec::new();
+            for k in 5..=11 {
+                let tol = 10f64.powi(-k);
+                let mut g = f.clone();
+                g.settings.method = Method::Dopri5 {
+                    rtol: tol,
+                    atol: tol,
+                    h_max_s: 0.5,
+                };
+                let mut r: SimRunner = g.build().map_err(|e| anyhow::anyhow!("{e}"))?;
+                let sum = r.fly_summary(&spec)?;
+                let times: Vec<String> = r
+                    .simulator()
+                    .waypoint_times_s()
+                    .iter()
+                    .map(|t| format!("{t:.6}"))
+                    .collect();
+                println!(
+                    "  tol=1e-{k}: {:?} captures=[{}] accepted={} rejected={} evals={}",
+                    sum.outcome,
+                    times.join(", "),
+                    sum.steps_accepted,
+                    sum.steps_rejected,
+                    sum.rhs_evaluations
+                );
+                trajs.push(r.trajectory().rows.iter().map(|row| row.x).collect());
+            }
+            // Where the runs part from the tightest: position gap (ft) on
+            // the 10 Hz grid.
+            let best = &trajs[trajs.len() - 1];
+            for (k, tr) in trajs.iter().enumerate() {
+                let mut line = String::new();
+                let mut next = 1e-6;
+                for (i, (a, b)) in tr.iter().zip(best).enumerate() {
+                    let d =
+                        ((a[9] - b[9]).powi(2) + (a[10] - b[10]).powi(2) + (a[11] - b[11]).powi(2))
+                            .sqrt();
+                    while d > next && next < 1e3 {
+                        line.push_str(&format!(" {next:.0e}ft@{:.1}s", i as f64 / 10.0));
+                        next *= 10.0;
+                    }
+                }
+                println!(
+                    "  tol=1e-{} vs 1e-11, first time the position gap exceeds:{line}",
+                    k + 5
+                );
+            }
+            if let Some(p) = perturb {
+                let mut g = f.clone();
+                g.settings.method = Method::Dopri5 {
+                    rtol: 1e-11,
+                    atol: 1e-11,
+                    h_max_s: 0.5,
+                };
+                g.mission.initial_state[f16_dynamics::idx::VT] *= 1.0 + p;
+                let mut r: SimRunner = g.build().map_err(|e| anyhow::anyhow!("{e}"))?;
+                let sum = r.fly_summary(&spec)?;
+                println!(
+                    "  tol=1e-11, initial airspeed x (1 + {p:e}): {:?} captures={:?}",
+                    sum.outcome,
+                    r.simulator().waypoint_times_s()
+                );
+            }
+        }
         Mode::Audit { samples, factor } => {
             let mut tight = f.clone();
             tight.settings.method = match f.settings.method {
@@ -285,9 +399,18 @@ fn main() -> Result<()> {
                 let x = a.fly_summary(&s)?;
                 let y = b.fly_summary(&s)?;
                 let border = |r: &mission_mc::sim::RunSummary| {
+                    use mission_mc::sim::{FailureReason, Outcome};
+                    let near_limit = match r.outcome {
+                        // A departure in the last instant before the limit.
+                        Outcome::Failure { reason, time_s } => {
+                            reason != FailureReason::TimeLimit && limit - time_s < 1e-3
+                        }
+                        // Completed in the last instant before the limit.
+                        Outcome::Success { completion_time_s } => limit - completion_time_s < 1e-3,
+                    };
                     (r.closest_miss_ft - range).abs() < 1.0
                         || r.min_capture_closing_speed_ftps < 1.0
-                        || matches!(r.outcome, mission_mc::sim::Outcome::Failure { time_s, .. } if (limit - time_s).abs() < 1e-3)
+                        || near_limit
                 };
                 let is_border = border(&x) || border(&y);
                 if is_border {

@@ -1141,19 +1141,27 @@ impl<G: Guidance> Simulator<G> {
             });
             next_out_k = 1.0;
         }
-        let summary =
-            |outcome, ctx: &Ctx, closest, min_closing, on_time: f64, t_end: f64, a, r, e| {
+        let (mut redone, mut corrector_passes, mut search_evals) = (0u64, 0u64, 0u64);
+        // The summary at the end of the run, with the time `t_end` (s) the
+        // run ended at.
+        macro_rules! finish {
+            ($outcome:expr, $t_end:expr) => {{
+                let t_end: f64 = $t_end;
                 RunSummary {
-                    outcome,
+                    outcome: $outcome,
                     waypoints_captured: ctx.tgt_now,
-                    closest_miss_ft: closest,
+                    closest_miss_ft: closest_miss,
                     min_capture_closing_speed_ftps: min_closing,
                     link_on_fraction: if t_end > 0.0 { on_time / t_end } else { 1.0 },
-                    steps_accepted: a,
-                    steps_rejected: r,
-                    rhs_evaluations: e,
+                    steps_accepted: accepted,
+                    steps_rejected: rejected,
+                    rhs_evaluations: evals,
+                    steps_redone: redone,
+                    corrector_passes,
+                    event_search_evaluations: search_evals,
                 }
-            };
+            }};
+        }
 
         loop {
             // --- events at t ---
@@ -1235,51 +1243,21 @@ impl<G: Guidance> Simulator<G> {
                     let o = Outcome::Success {
                         completion_time_s: tc,
                     };
-                    return summary(
-                        o,
-                        &ctx,
-                        closest_miss,
-                        min_closing,
-                        on_time,
-                        t,
-                        accepted,
-                        rejected,
-                        evals,
-                    );
+                    return finish!(o, t);
                 }
             } else if t >= time_limit {
                 let o = Outcome::Failure {
                     reason: FailureReason::TimeLimit,
                     time_s: time_limit,
                 };
-                return summary(
-                    o,
-                    &ctx,
-                    closest_miss,
-                    min_closing,
-                    on_time,
-                    t,
-                    accepted,
-                    rejected,
-                    evals,
-                );
+                return finish!(o, t);
             }
             if accepted + rejected >= self.settings.max_steps {
                 let o = Outcome::Failure {
                     reason: FailureReason::StepLimit,
                     time_s: t,
                 };
-                return summary(
-                    o,
-                    &ctx,
-                    closest_miss,
-                    min_closing,
-                    on_time,
-                    t,
-                    accepted,
-                    rejected,
-                    evals,
-                );
+                return finish!(o, t);
             }
             // --- next stop ---
             let mut t_stop = completed_at.map_or(time_limit, |tc| tc + fly_after);
@@ -1337,6 +1315,7 @@ impl<G: Guidance> Simulator<G> {
                     &ctx, c0, t, &y, &f0, h_try, adaptive, rtol, atol, &mut n_ev, &mut cr,
                 );
                 for _ in 1..passes {
+                    corrector_passes += 1;
                     self.hist.tentative = Some(step.segment);
                     cr = [false; 4];
                     step = self.one_step(
@@ -1361,17 +1340,7 @@ impl<G: Guidance> Simulator<G> {
                         reason: FailureReason::NonFinite,
                         time_s: t,
                     };
-                    return summary(
-                        o,
-                        &ctx,
-                        closest_miss,
-                        min_closing,
-                        on_time,
-                        t,
-                        accepted,
-                        rejected,
-                        evals,
-                    );
+                    return finish!(o, t);
                 }
                 continue;
             }
@@ -1386,7 +1355,9 @@ impl<G: Guidance> Simulator<G> {
             let mut switch_at_end: Option<(usize, Sat)> = None;
             if !forced_switch && switches_here < 8 && crossed.iter().any(|&c| c) {
                 self.hist.tentative = Some(seg);
+                let before = evals;
                 let found = self.locate_switch(&ctx, c0, &seg, t, t1, crossed, &mut evals);
+                search_evals += evals - before;
                 self.hist.tentative = None;
                 match found {
                     Some((ts, k, m)) if ts <= t => {
@@ -1399,6 +1370,7 @@ impl<G: Guidance> Simulator<G> {
                     }
                     Some((ts, k, m)) if ts < t1 => {
                         // Redo the step to stop exactly at the switch.
+                        redone += 1;
                         switch_stop = Some((ts, k, m));
                         continue;
                     }
@@ -1419,6 +1391,7 @@ impl<G: Guidance> Simulator<G> {
                 if let Some(tc) = tc {
                     if tc < t1 {
                         // Redo the step to stop exactly at the capture.
+                        redone += 1;
                         capture_stop = Some(tc);
                         continue;
                     }
@@ -1481,17 +1454,7 @@ impl<G: Guidance> Simulator<G> {
                     reason: why,
                     time_s: tf,
                 };
-                return summary(
-                    o,
-                    &ctx,
-                    closest_miss,
-                    min_closing,
-                    on_time,
-                    tf,
-                    accepted,
-                    rejected,
-                    evals,
-                );
+                return finish!(o, tf);
             }
             if forced_switch || switch_at_end.is_some() {
                 let (k, m) = if forced_switch {
@@ -1512,6 +1475,9 @@ impl<G: Guidance> Simulator<G> {
                     - self.slant_at(&seg, ctx.tgt_now, t))
                     / dt;
                 min_closing = min_closing.min(rate_ftps);
+                // The closest approach is that to the first waypoint not
+                // captured: start over for the next one.
+                closest_miss = f64::INFINITY;
                 self.captures_s.push(t);
                 ctx.tgt_now += 1;
                 if d_s <= 0.0 {

@@ -124,6 +124,14 @@ pub struct RunSummary {
     pub steps_accepted: u64,
     /// Rejected integrator steps.
     pub steps_rejected: u64,
-    /// Right-hand-side evaluations.
+    /// Right-hand-side evaluations, all included.
     pub rhs_evaluations: u64,
+    /// Steps computed, then thrown away and redone to end exactly on an
+    /// event found inside them (a capture, a saturation switch).
+    pub steps_redone: u64,
+    /// Second passes of steps longer than the control delay, which read
+    /// their own first pass's interpolant.
+    pub corrector_passes: u64,
+    /// Right-hand-side evaluations spent locating saturation switches.
+    pub event_search_evaluations: u64,
 }
