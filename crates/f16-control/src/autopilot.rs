@@ -10,7 +10,7 @@
 
 use std::f64::consts::PI;
 
-use f16_dynamics::{StateVector, idx};
+use f16_dynamics::{StateTrig, StateVector, idx};
 
 use crate::lowlevel::References;
 
@@ -22,6 +22,17 @@ pub trait Autopilot {
     /// The references for aircraft state `x` in the current mode. Must not
     /// change the mode; called many times per step.
     fn references(&self, x: &StateVector) -> References;
+
+    /// [`Autopilot::references`] with the sines and cosines of `x`'s angles
+    /// already computed by the caller as [`StateTrig::new`]`(x)` (a simulator
+    /// shares them with [`f16_dynamics::F16::derivatives_with_trig`] at the
+    /// same state). Implementations that override it must return what
+    /// [`Autopilot::references`] returns for such a `trig`. The default
+    /// ignores `trig` and calls [`Autopilot::references`].
+    fn references_with_trig(&self, x: &StateVector, trig: &StateTrig) -> References {
+        let _ = trig;
+        self.references(x)
+    }
 
     /// Updates the discrete mode at time `t_s` (s) from state `x`; returns
     /// `true` if the mode changed (a discontinuity of the references).
@@ -131,8 +142,17 @@ impl Default for WaypointAutopilotSettings {
 #[inline]
 #[must_use]
 pub fn wrap_to_pi(a: f64) -> f64 {
-    let r = a.rem_euclid(2.0 * PI);
-    if r > PI { r - 2.0 * PI } else { r }
+    const TAU: f64 = 2.0 * PI;
+    // `a.rem_euclid(TAU)` without its `fmod` call on `(-TAU, TAU)`, where
+    // `a % TAU == a` exactly: the same bits, `-0.0` included.
+    let r = if (0.0..TAU).contains(&a) {
+        a
+    } else if a > -TAU && a < 0.0 {
+        a + TAU
+    } else {
+        a.rem_euclid(TAU)
+    };
+    if r > PI { r - TAU } else { r }
 }
 
 /// Degrees to radians as `deg * (pi / 180)`.
@@ -146,10 +166,23 @@ fn deg2rad(deg: f64) -> f64 {
 #[inline]
 #[must_use]
 pub fn flight_path_angle(x: &StateVector) -> f64 {
-    let (a, b) = (x[idx::ALPHA], x[idx::BETA]);
-    let (ph, th) = (x[idx::PHI], x[idx::THETA]);
-    ((a.cos() * th.sin() - a.sin() * th.cos() * ph.cos()) * b.cos() - th.cos() * ph.sin() * b.sin())
-        .asin()
+    flight_path_angle_with_trig(&StateTrig::new(x))
+}
+
+/// [`flight_path_angle`] from the sines and cosines of the state's angles
+/// (`trig` = [`StateTrig::new`]`(x)`; bit-identical to
+/// [`flight_path_angle`] then).
+#[inline]
+#[must_use]
+pub fn flight_path_angle_with_trig(trig: &StateTrig) -> f64 {
+    sin_flight_path_angle_arg(trig).asin()
+}
+
+/// The argument of the `asin` of [`flight_path_angle`].
+#[inline(always)]
+fn sin_flight_path_angle_arg(t: &StateTrig) -> f64 {
+    (t.cos_alpha * t.sin_theta - t.sin_alpha * t.cos_theta * t.cos_phi) * t.cos_beta
+        - t.cos_theta * t.sin_phi * t.sin_beta
 }
 
 /// The benchmark's waypoint follower: airspeed hold by throttle, altitude
@@ -238,9 +271,10 @@ impl WaypointAutopilot {
     }
 
     /// `Nz` command of the altitude loop (before the turn term).
-    fn nz_altitude(&self, x: &StateVector, alt_cmd_ft: f64) -> f64 {
+    #[inline(always)]
+    fn nz_altitude(&self, x: &StateVector, trig: &StateTrig, alt_cmd_ft: f64) -> f64 {
         let s = &self.settings;
-        let h_dot = x[idx::VT] * flight_path_angle(x).sin();
+        let h_dot = x[idx::VT] * flight_path_angle_with_trig(trig).sin();
         s.altitude_gain * (alt_cmd_ft - x[idx::ALT]) - s.climb_rate_gain * h_dot
     }
 
@@ -274,14 +308,16 @@ impl WaypointAutopilot {
     }
 }
 
-impl Autopilot for WaypointAutopilot {
-    fn references(&self, x: &StateVector) -> References {
+impl WaypointAutopilot {
+    /// The body of [`Autopilot::references`].
+    #[inline(always)]
+    fn references_impl(&self, x: &StateVector, trig: &StateTrig) -> References {
         let throttle = self.throttle(x);
         let Some(w) = self.waypoints.get(self.target) else {
             // Done: wings level, hold the last waypoint's altitude.
             let last_alt = self.waypoints.last().map_or(x[idx::ALT], |w| w.alt_ft);
             return References {
-                nz_g: self.clip_nz(self.nz_altitude(x, last_alt)),
+                nz_g: self.clip_nz(self.nz_altitude(x, trig, last_alt)),
                 ps_radps: self.roll_rate_command(x, 0.0),
                 ny_r: 0.0,
                 throttle,
@@ -289,13 +325,13 @@ impl Autopilot for WaypointAutopilot {
         };
         let phi_cmd = self.bank_command_rad(x, Self::heading_command_rad(w, x));
         let phi = x[idx::PHI];
-        let nz_alt = self.nz_altitude(x, w.alt_ft);
+        let nz_alt = self.nz_altitude(x, trig, w.alt_ft);
         // Level-turn load factor 1/cos(phi) - 1 (exactly 0 wings level).
         #[allow(clippy::float_cmp, reason = "the benchmark tests phi == 0 exactly")]
         let nz_roll = if phi == 0.0 {
             0.0
         } else {
-            1.0 / phi.cos() - 1.0
+            1.0 / trig.cos_phi - 1.0
         };
         let climbing = w.alt_ft - x[idx::ALT] > 0.0;
         let nz = if climbing || phi.abs() < deg2rad(self.settings.no_negative_g_bank_deg) {
@@ -310,6 +346,18 @@ impl Autopilot for WaypointAutopilot {
             ny_r: 0.0,
             throttle,
         }
+    }
+}
+
+impl Autopilot for WaypointAutopilot {
+    fn references(&self, x: &StateVector) -> References {
+        self.references_impl(x, &StateTrig::new(x))
+    }
+
+    /// As [`Autopilot::references`] (bit-identical for `trig` =
+    /// [`StateTrig::new`]`(x)`), without computing the sines and cosines.
+    fn references_with_trig(&self, x: &StateVector, trig: &StateTrig) -> References {
+        self.references_impl(x, trig)
     }
 
     fn advance(&mut self, t_s: f64, x: &StateVector) -> bool {

@@ -56,13 +56,14 @@ pub fn power_rate(power: f64, commanded: f64) -> f64 {
 pub fn thrust(power: f64, alt_ft: f64, mach: f64) -> f64 {
     let alt_ft = if alt_ft < 0.0 { 0.01 } else { alt_ft };
     let h = 0.0001 * alt_ft;
-    // Saturating casts (NaN -> 0) clamped to the table's cells.
+    // Saturating casts (NaN -> 0), truncating towards zero as `trunc` would
+    // (without its library call), clamped to the table's cells.
     #[allow(clippy::cast_possible_truncation)]
-    let i = (h.trunc() as i32).clamp(0, 4);
+    let i = (h as i32).clamp(0, 4);
     let dh = h - f64::from(i);
     let rm = 5.0 * mach;
     #[allow(clippy::cast_possible_truncation)]
-    let m = (rm.trunc() as i32).clamp(0, 4);
+    let m = (rm as i32).clamp(0, 4);
     let dm = rm - f64::from(m);
     // Both are in 0..=4 after the clamps.
     #[allow(clippy::cast_sign_loss)]

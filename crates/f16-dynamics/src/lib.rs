@@ -7,7 +7,9 @@
 //!   by [`F16Settings`]: the aerodynamic data ([`AeroModel::Stevens`] tables
 //!   or [`AeroModel::Morelli`] polynomials) and the centre of gravity `xcg`.
 //! - [`State`] and [`Control`] name the entries of [`StateVector`] and
-//!   [`ControlVector`]; [`idx`] gives their positions.
+//!   [`ControlVector`]; [`idx`] gives their positions; [`StateTrig`] holds
+//!   the sines and cosines of a state's angles for callers that evaluate
+//!   several functions at one state ([`F16::derivatives_with_trig`]).
 //! - [`Envelope`] reports, as an [`EnvelopeViolation`], when a state leaves
 //!   the region where the data is valid.
 //! - [`trim()`] finds steady flight ([`TrimTarget`], [`TrimCondition`]) by
@@ -53,7 +55,9 @@ pub use envelope::{Envelope, EnvelopeViolation};
 pub use error::ParameterError;
 pub use linearize::{LinearModel, LinearizeSettings, OutputOptions, linearize};
 pub use model::{ACCEL_ARM_FT, Derivatives, F16, F16Settings, G_FTPS2, RTOD};
-pub use state::{Control, ControlVector, NUM_CONTROLS, NUM_STATES, State, StateVector, idx};
+pub use state::{
+    Control, ControlVector, NUM_CONTROLS, NUM_STATES, State, StateTrig, StateVector, idx,
+};
 pub use trim::{
     TRIM_VARIABLES, TURN_TRIM_VARIABLES, Trim, TrimCondition, TrimError, TrimSettings, TrimTarget,
     trim,

@@ -4,7 +4,7 @@ use crate::aero::{self, AeroModel, CHORD_FT, SPAN_FT, WING_AREA_FT2, XCG_REF, mo
 use crate::atmosphere::air_data;
 use crate::engine::{commanded_power, power_rate, thrust};
 use crate::error::ParameterError;
-use crate::state::{ControlVector, NUM_STATES, StateVector, idx};
+use crate::state::{ControlVector, NUM_STATES, StateTrig, StateVector, idx};
 
 /// Degrees per radian as the model's data statements write it (`RTOD`); the
 /// benchmark converts the states' angles with this value, not `180 / pi`.
@@ -159,11 +159,32 @@ impl F16 {
     /// velocity into north-east-up.
     #[inline]
     pub fn derivatives(&self, x: &StateVector, u: &ControlVector) -> Derivatives {
+        self.eval(x, u, &StateTrig::new(x))
+    }
+
+    /// [`F16::derivatives`] with the sines and cosines of `x`'s angles
+    /// supplied by the caller, who computed `trig` as [`StateTrig::new`]`(x)`
+    /// (for instance to share it with an autopilot evaluated at the same
+    /// state); the result is then bit-identical to [`F16::derivatives`].
+    /// With a `trig` of another state the result is that of the given
+    /// sines and cosines (no check, no panic).
+    #[inline]
+    pub fn derivatives_with_trig(
+        &self,
+        x: &StateVector,
+        u: &ControlVector,
+        trig: &StateTrig,
+    ) -> Derivatives {
+        self.eval(x, u, trig)
+    }
+
+    /// The body of [`F16::derivatives`].
+    #[inline(always)]
+    fn eval(&self, x: &StateVector, u: &ControlVector, trig: &StateTrig) -> Derivatives {
         let xcg = self.settings.xcg;
         let vt = x[idx::VT];
         let alpha_deg = x[idx::ALPHA] * RTOD;
         let beta_deg = x[idx::BETA] * RTOD;
-        let (phi, theta, psi) = (x[idx::PHI], x[idx::THETA], x[idx::PSI]);
         let (p, q, r) = (x[idx::P], x[idx::Q], x[idx::R]);
         let alt = x[idx::ALT];
         let power = x[idx::POWER];
@@ -226,14 +247,21 @@ impl F16 {
         }
 
         // Body-axis velocity.
-        let (sin_alpha, cos_alpha) = x[idx::ALPHA].sin_cos();
-        let (sin_beta, cos_beta) = x[idx::BETA].sin_cos();
+        let StateTrig {
+            sin_alpha,
+            cos_alpha,
+            sin_beta,
+            cos_beta,
+            sin_phi: sph,
+            cos_phi: cph,
+            sin_theta: sth,
+            cos_theta: cth,
+            sin_psi: spsi,
+            cos_psi: cpsi,
+        } = *trig;
         let ub = vt * cos_alpha * cos_beta;
         let vb = vt * sin_beta;
         let wb = vt * sin_alpha * cos_beta;
-        let (sth, cth) = theta.sin_cos();
-        let (sph, cph) = phi.sin_cos();
-        let (spsi, cpsi) = psi.sin_cos();
 
         // Force equations.
         let qs = ad.qbar_psf * WING_AREA_FT2;

@@ -72,6 +72,63 @@ pub mod idx {
         ["throttle", "elevator_deg", "aileron_deg", "rudder_deg"];
 }
 
+/// Sines and cosines of the five angles of a [`StateVector`] (`alpha`,
+/// `beta`, `phi`, `theta`, `psi`), computed once so that several functions
+/// evaluated at the same state can share them (see
+/// [`crate::F16::derivatives_with_trig`]).
+///
+/// [`StateTrig::new`] is the only meaningful constructor: a function handed a
+/// `StateTrig` of another state computes with these values as given.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StateTrig {
+    /// `sin(alpha)`.
+    pub sin_alpha: f64,
+    /// `cos(alpha)`.
+    pub cos_alpha: f64,
+    /// `sin(beta)`.
+    pub sin_beta: f64,
+    /// `cos(beta)`.
+    pub cos_beta: f64,
+    /// `sin(phi)`.
+    pub sin_phi: f64,
+    /// `cos(phi)`.
+    pub cos_phi: f64,
+    /// `sin(theta)`.
+    pub sin_theta: f64,
+    /// `cos(theta)`.
+    pub cos_theta: f64,
+    /// `sin(psi)`.
+    pub sin_psi: f64,
+    /// `cos(psi)`.
+    pub cos_psi: f64,
+}
+
+impl StateTrig {
+    /// The sines and cosines of state `x`'s angles, by [`f64::sin_cos`]
+    /// (bit-identical to `sin` and `cos` of each angle).
+    #[inline]
+    #[must_use]
+    pub fn new(x: &StateVector) -> Self {
+        let (sin_alpha, cos_alpha) = x[idx::ALPHA].sin_cos();
+        let (sin_beta, cos_beta) = x[idx::BETA].sin_cos();
+        let (sin_phi, cos_phi) = x[idx::PHI].sin_cos();
+        let (sin_theta, cos_theta) = x[idx::THETA].sin_cos();
+        let (sin_psi, cos_psi) = x[idx::PSI].sin_cos();
+        Self {
+            sin_alpha,
+            cos_alpha,
+            sin_beta,
+            cos_beta,
+            sin_phi,
+            cos_phi,
+            sin_theta,
+            cos_theta,
+            sin_psi,
+            cos_psi,
+        }
+    }
+}
+
 /// The aircraft state with named fields (the same values as a
 /// [`StateVector`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

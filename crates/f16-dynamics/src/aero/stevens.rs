@@ -42,9 +42,11 @@ impl Cell {
     /// for a NaN or infinite `s`.
     #[inline(always)]
     fn locate(s: f64, k_min: i32, k_max: i32, offset: i32) -> Self {
-        // `as` saturates (NaN -> 0), and the clamp keeps the index in range.
+        // `as` truncates towards zero (as `trunc` would, without its library
+        // call on baseline x86-64) and saturates (NaN -> 0); the clamp keeps
+        // the index in range.
         #[allow(clippy::cast_possible_truncation)]
-        let k = (s.trunc() as i32).clamp(k_min, k_max);
+        let k = (s as i32).clamp(k_min, k_max);
         let d = s - f64::from(k);
         let l = k + sign(d);
         // Both sums are non-negative by the caller's guarantee.
