@@ -211,6 +211,22 @@ struct Aux {
     v: ControlVector,
 }
 
+/// The control side of the right-hand side (see `Rhs::control`).
+#[derive(Debug, Clone, Copy)]
+struct Control {
+    /// The applied command.
+    u: ControlVector,
+    /// The references flown.
+    refs: References,
+    /// The references the integrators run on.
+    int_refs: References,
+    /// The on-board fallback's references, when it acts.
+    fallback: Option<References>,
+    /// The unsaturated command of the law that produced `u` ([`NO_LAW`]
+    /// where none acts).
+    v: ControlVector,
+}
+
 /// The saturation mode of one actuator channel, frozen between events so
 /// that the right-hand side is smooth inside every step: the instants where
 /// a command reaches or leaves its limit are located as events.
@@ -489,16 +505,28 @@ impl<G: Guidance> Rhs<'_, G> {
         }
     }
 
+    /// The control side of the right-hand side at `(t, y)`: the applied
+    /// command `u`, the references flown, the references the integrators
+    /// run on, the fallback's references (if it acts) and the unsaturated
+    /// command `v` (see [`Aux`]). Cheaper than [`Self::eval`]: no aircraft
+    /// derivative; with `need_int_refs` false (a probe of `v` only) the
+    /// remote pilot's integrator references are not computed either.
     #[inline]
-    fn eval(&self, t: f64, y: &SimState, dy: &mut SimState) -> Aux {
-        let x = aircraft(y);
+    fn control(&self, t: f64, y: &SimState, x: &StateVector, need_int_refs: bool) -> Control {
+        let x = *x;
         let i = [y[I0], y[I0 + 1], y[I0 + 2]];
         let c = self.ctx;
-        let (u, refs_flown, d_i_refs, fallback, v) = match self.autonomy {
+        match self.autonomy {
             Autonomy::Onboard => {
                 let refs = self.guidance.references(c.tgt_now, &x);
                 let (u, v) = self.law(&x, &i, &refs);
-                (u, refs, refs, None, v)
+                Control {
+                    u,
+                    refs,
+                    int_refs: refs,
+                    fallback: None,
+                    v,
+                }
             }
             Autonomy::RemoteAutopilot => {
                 let refs = if c.link_ok {
@@ -516,32 +544,76 @@ impl<G: Guidance> Rhs<'_, G> {
                     }
                 };
                 let (u, v) = self.law(&x, &i, &refs);
-                (u, refs, refs, None, v)
+                Control {
+                    u,
+                    refs,
+                    int_refs: refs,
+                    fallback: None,
+                    v,
+                }
             }
             Autonomy::RemotePilot => {
-                let now_refs = if (c.d_s <= 0.0 && c.link_ok) || c.sampled {
+                let now_refs = if (c.d_s <= 0.0 && c.link_ok) || c.sampled || !need_int_refs {
                     None
                 } else {
                     Some(self.guidance.references(c.tgt_now, &x))
                 };
                 if c.link_ok {
                     let (u, refs, v) = self.station(t, y, &x);
-                    (u, refs, now_refs.unwrap_or(refs), None, v)
+                    Control {
+                        u,
+                        refs,
+                        int_refs: now_refs.unwrap_or(refs),
+                        fallback: None,
+                        v,
+                    }
                 } else {
                     let now = now_refs.unwrap_or_default();
                     match self.policy {
-                        LostLinkPolicy::ZeroCommands => ([0.0; 4], now, now, None, NO_LAW),
-                        LostLinkPolicy::HoldLast => (c.held_u, now, now, None, NO_LAW),
+                        LostLinkPolicy::ZeroCommands => Control {
+                            u: [0.0; 4],
+                            refs: now,
+                            int_refs: now,
+                            fallback: None,
+                            v: NO_LAW,
+                        },
+                        LostLinkPolicy::HoldLast => Control {
+                            u: c.held_u,
+                            refs: now,
+                            int_refs: now,
+                            fallback: None,
+                            v: NO_LAW,
+                        },
                         LostLinkPolicy::LevelHold => {
                             let lr = level_hold_refs(self.ap, &x, c.level_alt_ft, c.level_vt_ftps);
                             let fi = [y[F0], y[F0 + 1], y[F0 + 2]];
                             let (u, v) = self.law(&x, &fi, &lr);
-                            (u, lr, now, Some(lr), v)
+                            Control {
+                                u,
+                                refs: lr,
+                                int_refs: now,
+                                fallback: Some(lr),
+                                v,
+                            }
                         }
                     }
                 }
             }
-        };
+        }
+    }
+
+    #[inline]
+    fn eval(&self, t: f64, y: &SimState, dy: &mut SimState) -> Aux {
+        let x = aircraft(y);
+        let i = [y[I0], y[I0 + 1], y[I0 + 2]];
+        let c = self.ctx;
+        let Control {
+            u,
+            refs: refs_flown,
+            int_refs: d_i_refs,
+            fallback,
+            v,
+        } = self.control(t, y, &x, true);
         let d = self.model.derivatives(&x, &u);
         let (ps, ny_r) = self.llc.measured_ps_nyr(&x, &d);
         dy[..NUM_STATES].copy_from_slice(&d.xdot);
@@ -1672,11 +1744,11 @@ impl<G: Guidance> Simulator<G> {
         let rhs = self.rhs(ctx, c0);
         let lim = channel_limits(&self.llc);
         let mut yk = [0.0; SIM_STATES];
-        let mut dk = [0.0; SIM_STATES];
+        // Probes need the command only, not the aircraft's derivative.
         let mut v_at = |tt: f64| {
             seg.eval_into(tt, &mut yk, 0);
             *evals += 1;
-            rhs.eval(tt, &yk, &mut dk).v
+            rhs.control(tt, &yk, &aircraft(&yk), false).v
         };
         let g = |v: &ControlVector, k: usize| past_boundary(v[k], lim[k], ctx.sat[k]);
         // Bracket on the quarter points.
