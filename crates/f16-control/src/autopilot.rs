@@ -89,7 +89,8 @@ pub struct WaypointAutopilotSettings {
     pub throttle_gain: f64,
     /// Altitude gain, g per ft of altitude error. By default, this is 0.005.
     pub altitude_gain: f64,
-    /// Climb-rate gain, g per ft/s of `h_dot = vt sin(gamma)`. By default,
+    /// Climb-rate gain, g per ft/s of `h_dot = vt sin(gamma)` (computed as
+    /// [`sin_flight_path_angle`], without the angle itself). By default,
     /// this is 0.02.
     pub climb_rate_gain: f64,
     /// Heading gain, rad of bank per rad of heading error. By default, this
@@ -176,6 +177,17 @@ pub fn flight_path_angle(x: &StateVector) -> f64 {
 #[must_use]
 pub fn flight_path_angle_with_trig(trig: &StateTrig) -> f64 {
     sin_flight_path_angle_arg(trig).asin()
+}
+
+/// `sin(gamma)` of [`flight_path_angle`] without the `asin` and `sin`: the
+/// `asin`'s argument where it lies in `[-1, 1]` (`sin(asin(z)) = z`, to
+/// within rounding; this is the exact value), NaN elsewhere (as
+/// `flight_path_angle(x).sin()` is). `trig` = [`StateTrig::new`]`(x)`.
+#[inline]
+#[must_use]
+pub fn sin_flight_path_angle(trig: &StateTrig) -> f64 {
+    let z = sin_flight_path_angle_arg(trig);
+    if z.abs() <= 1.0 { z } else { f64::NAN }
 }
 
 /// The argument of the `asin` of [`flight_path_angle`].
@@ -274,7 +286,7 @@ impl WaypointAutopilot {
     #[inline(always)]
     fn nz_altitude(&self, x: &StateVector, trig: &StateTrig, alt_cmd_ft: f64) -> f64 {
         let s = &self.settings;
-        let h_dot = x[idx::VT] * flight_path_angle_with_trig(trig).sin();
+        let h_dot = x[idx::VT] * sin_flight_path_angle(trig);
         s.altitude_gain * (alt_cmd_ft - x[idx::ALT]) - s.climb_rate_gain * h_dot
     }
 

@@ -15,6 +15,8 @@ pub const G_FTPS2: f64 = 32.17;
 /// pilot station in the benchmark).
 pub const ACCEL_ARM_FT: f64 = 15.0;
 
+/// `1 / g`, s²/ft (the load factors multiply by it instead of dividing).
+const RECIP_G: f64 = 1.0 / G_FTPS2;
 /// `1 / m`, 1/slug (weight 20,500 lbf; Stevens & Lewis, Table 3.5-1).
 const RECIP_MASS: f64 = 1.57e-3;
 /// Engine angular momentum, slug ft²/s.
@@ -190,6 +192,11 @@ impl F16 {
         let power = x[idx::POWER];
         let [throttle, elevator_deg, aileron_deg, rudder_deg] = *u;
 
+        // `0.5 / vt` (the same expression in the Morelli polynomials, so
+        // computed once) and `1 / vt = 2 (0.5 / vt)` exactly.
+        let half_over_vt = 0.5 / vt;
+        let recip_vt = 2.0 * half_over_vt;
+
         // Air data and engine.
         let ad = air_data(vt, alt);
         let power_dot = power_rate(power, commanded_power(throttle));
@@ -202,7 +209,9 @@ impl F16 {
             }
             AeroModel::Morelli => {
                 // The benchmark hands the polynomials `deg * pi / 180`, with
-                // the angles first scaled by RTOD: keep that rounding.
+                // the angles first scaled by RTOD: keep that rounding (a
+                // factor `pi / 180` would change the last bits for no
+                // measurable gain).
                 let to_rad = |deg: f64| deg * std::f64::consts::PI / 180.0;
                 morelli::coefficients(&morelli::MorelliInputs {
                     alpha_rad: to_rad(alpha_deg),
@@ -234,7 +243,6 @@ impl F16 {
         } = c;
         if add_table_damping {
             let d = stevens::damping(alpha_deg);
-            let half_over_vt = 0.5 / vt;
             let b2v = SPAN_FT * half_over_vt;
             let cq = CHORD_FT * q * half_over_vt;
             let dxcg = XCG_REF - xcg;
@@ -243,7 +251,7 @@ impl F16 {
             cz += cq * d[3];
             cl += b2v * (d[4] * r + d[5] * p);
             cm = cm + cq * d[6] + cz * dxcg;
-            cn = cn + b2v * (d[7] * r + d[8] * p) - cy * dxcg * CHORD_FT / SPAN_FT;
+            cn = cn + b2v * (d[7] * r + d[8] * p) - cy * dxcg * (CHORD_FT / SPAN_FT);
         }
 
         // Body-axis velocity.
@@ -274,15 +282,19 @@ impl F16 {
         let vdot = p * wb - r * ub + g_cth * sph + ay_aero;
         let wdot = q * ub - p * vb + g_cth * cph + az_aero;
         let uw2 = ub * ub + wb * wb;
-        let vt_dot = (ub * udot + vb * vdot + wb * wdot) / vt;
-        let alpha_dot = (ub * wdot - wb * udot) / uw2;
-        let beta_dot = (vt * vdot - vb * vt_dot) * cos_beta / uw2;
+        // One division each for 1/vt, 1/(u^2 + w^2) and 1/cos(theta).
+        let recip_uw2 = 1.0 / uw2;
+        let vt_dot = (ub * udot + vb * vdot + wb * wdot) * recip_vt;
+        let alpha_dot = (ub * wdot - wb * udot) * recip_uw2;
+        let beta_dot = (vt * vdot - vb * vt_dot) * cos_beta * recip_uw2;
 
         // Kinematics.
+        let recip_cth = 1.0 / cth;
         let q_sph = q * sph;
-        let phi_dot = p + (sth / cth) * (q_sph + r * cph);
+        let q_sph_r_cph = q_sph + r * cph;
+        let phi_dot = p + (sth * recip_cth) * q_sph_r_cph;
         let theta_dot = q * cph - r * sph;
-        let psi_dot = (q_sph + r * cph) / cth;
+        let psi_dot = q_sph_r_cph * recip_cth;
 
         // Moments.
         let p_dot = (C2 * p + C1 * r + C4 * HE) * q + qsb * (C3 * cl + C4 * cn);
@@ -317,8 +329,8 @@ impl F16 {
         let ay_ftps2 = ay_aero + ACCEL_ARM_FT * r_dot;
         Derivatives {
             xdot,
-            nz_g: -az_ftps2 / G_FTPS2 - 1.0,
-            ny_g: ay_ftps2 / G_FTPS2,
+            nz_g: -az_ftps2 * RECIP_G - 1.0,
+            ny_g: ay_ftps2 * RECIP_G,
             az_ftps2,
             ay_ftps2,
         }

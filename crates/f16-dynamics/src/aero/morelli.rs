@@ -175,10 +175,11 @@ pub fn coefficients(input: &MorelliInputs) -> Coefficients {
         rudder_rad: dr,
         ..
     } = *input;
-    let two_v = 2.0 * input.vt_ftps;
-    let phat = input.p_radps * super::SPAN_FT / two_v;
-    let qhat = input.q_radps * super::CHORD_FT / two_v;
-    let rhat = input.r_radps * super::SPAN_FT / two_v;
+    // One division for the three non-dimensional rates.
+    let half_over_v = 0.5 / input.vt_ftps;
+    let phat = input.p_radps * super::SPAN_FT * half_over_v;
+    let qhat = input.q_radps * super::CHORD_FT * half_over_v;
+    let rhat = input.r_radps * super::SPAN_FT * half_over_v;
 
     let al2 = al * al;
     let al3 = al2 * al;
