@@ -34,11 +34,16 @@ pub enum Method {
 }
 
 impl Default for Method {
-    /// Dormand-Prince with `rtol = 1e-8`, `atol = 1e-8`, `h_max_s = 0.5`.
+    /// Dormand-Prince with `rtol = 2e-9`, `atol = 2e-9`, `h_max_s = 0.5`:
+    /// the loosest tolerance at which the accuracy audit of the paper's
+    /// configuration passes (`sweep-audit audit`: on 1,000 `paper-s1`
+    /// samples a tenfold tighter tolerance changes no outcome and no
+    /// completion time by 1 ms; at 1e-8 two of 54 completions moved by
+    /// 10.7 and 1.2 ms).
     fn default() -> Self {
         Self::Dopri5 {
-            rtol: 1e-8,
-            atol: 1e-8,
+            rtol: 2e-9,
+            atol: 2e-9,
             h_max_s: 0.5,
         }
     }

@@ -207,10 +207,10 @@ pub(crate) struct SimArgs {
     #[arg(long, value_enum, default_value_t = IntegratorKind::Dopri5)]
     pub(crate) integrator: IntegratorKind,
     /// Dormand-Prince relative tolerance, in [1e-14, 0.1].
-    #[arg(long, default_value_t = 1e-8)]
+    #[arg(long, default_value_t = 2e-9)]
     pub(crate) rtol: f64,
     /// Dormand-Prince absolute tolerance, in [1e-14, 0.1].
-    #[arg(long, default_value_t = 1e-8)]
+    #[arg(long, default_value_t = 2e-9)]
     pub(crate) atol: f64,
     /// Dormand-Prince largest step in s, in (0, 10].
     #[arg(long, default_value_t = 0.5)]

@@ -42,11 +42,19 @@ fn tightening_the_tolerance_tenfold_converges() {
                 autonomy,
                 ..mission.default_settings()
             };
+            let Method::Dopri5 {
+                rtol,
+                atol,
+                h_max_s,
+            } = base.method
+            else {
+                panic!("the default method is Dormand-Prince");
+            };
             let tight = SimSettings {
                 method: Method::Dopri5 {
-                    rtol: 1e-9,
-                    atol: 1e-9,
-                    h_max_s: 0.5,
+                    rtol: rtol / 10.0,
+                    atol: atol / 10.0,
+                    h_max_s,
                 },
                 ..base
             };

@@ -14,7 +14,11 @@
 //!   runs (closest approach to the first waypoint not captured within 1 ft
 //!   of the capture range, a capture at a closing speed below 1 ft/s, or a
 //!   completion or a departure from the envelope within 1 ms before the
-//!   time limit), which are counted and listed.
+//!   time limit), which are counted and listed. A run whose completion
+//!   differs by more than 1 ms is flown once more at the tight tolerance
+//!   with the initial airspeed scaled by `1 + rtol`: if that alone moves
+//!   the completion by more than 1 ms the run is reported as
+//!   ill-conditioned (the mission itself, not the tolerance, limits it).
 
 use std::time::Instant;
 
@@ -390,6 +394,17 @@ fn main() -> Result<()> {
             };
             let mut a: SimRunner = f.build().map_err(|e| anyhow::anyhow!("{e}"))?;
             let mut b: SimRunner = tight.build().map_err(|e| anyhow::anyhow!("{e}"))?;
+            // The mission's own conditioning: the tight run again with the
+            // initial airspeed scaled by (1 + rtol), a perturbation the size
+            // of one step's allowed error.
+            let rel = match f.settings.method {
+                Method::Dopri5 { rtol, .. } => rtol,
+                Method::Rk4 { .. } => 1e-9,
+            };
+            let mut perturbed = tight.clone();
+            perturbed.mission.initial_state[f16_dynamics::idx::VT] *= 1.0 + rel;
+            let mut c: SimRunner = perturbed.build().map_err(|e| anyhow::anyhow!("{e}"))?;
+            let mut ill = 0;
             let range = f.mission.capture_range_ft;
             let limit = f.mission.time_limit_s;
             let (mut equal, mut within, mut borderline, mut flips, mut late) = (0, 0, 0, 0, 0);
@@ -438,18 +453,29 @@ fn main() -> Result<()> {
                         within += 1;
                     } else {
                         late += 1;
+                        let z = c.fly_summary(&s)?;
+                        let own = z
+                            .outcome
+                            .completion_time_s()
+                            .map_or(f64::INFINITY, |tz| (tz - tb).abs());
+                        let ill_conditioned = own > 1e-3;
+                        if ill_conditioned {
+                            ill += 1;
+                        }
                         println!(
-                            "  completion differs by {:.3} ms (borderline={is_border}): i={} P_A={:.3} eps={:.3}",
+                            "  completion differs by {:.3} ms (borderline={is_border}): i={} P_A={:.3} eps={:.3}; the mission itself moves {:.3} ms for a {rel:e} change of the initial airspeed{}",
                             1e3 * d,
                             s.index,
                             s.p_a,
-                            s.eps_s
+                            s.eps_s,
+                            1e3 * own,
+                            if ill_conditioned { " (ill-conditioned)" } else { "" }
                         );
                     }
                 }
             }
             println!(
-                "audit mission={} autonomy={} samples={samples} tighter_by={factor}: outcomes_equal={equal} outcome_flips={flips} both_successful={successes} completion_within_1ms={within} completion_beyond_1ms={late} max_completion_diff_ms={:.6} borderline_runs={borderline}",
+                "audit mission={} autonomy={} samples={samples} tighter_by={factor}: outcomes_equal={equal} outcome_flips={flips} both_successful={successes} completion_within_1ms={within} completion_beyond_1ms={late} (ill-conditioned {ill}) max_completion_diff_ms={:.6} borderline_runs={borderline}",
                 cli.mission,
                 f.settings.autonomy.name(),
                 1e3 * max_dt
