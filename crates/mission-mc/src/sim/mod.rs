@@ -46,11 +46,13 @@ use commlink::{
     ChannelSettings, DeliveryRule, LinkModel, LinkTrace, MarkovLink, PacketChannel, SampleRng,
     StartState, Substream, substream_rng,
 };
-use f16_control::autopilot::flight_path_angle;
+use f16_control::autopilot::flight_path_angle_with_trig;
 use f16_control::{
     Autopilot, AutopilotError, LowLevelController, References, Waypoint, WaypointAutopilot,
 };
-use f16_dynamics::{ControlVector, Envelope, EnvelopeViolation, F16, NUM_STATES, StateVector, idx};
+use f16_dynamics::{
+    ControlVector, Envelope, EnvelopeViolation, F16, NUM_STATES, StateTrig, StateVector, idx,
+};
 
 pub use outcome::{FailureReason, Outcome, RunSummary};
 pub use settings::{
@@ -85,6 +87,15 @@ pub trait Guidance {
     /// The references for aircraft state `x` while flying to waypoint
     /// `target` (`target == n_waypoints` after the last capture).
     fn references(&self, target: usize, x: &StateVector) -> References;
+
+    /// [`Guidance::references`] with the sines and cosines of `x`'s angles
+    /// already computed as [`StateTrig::new`]`(x)` (the simulator shares
+    /// them with the aircraft's derivative at the same state); must return
+    /// what `references` returns. The default ignores `trig`.
+    fn references_with_trig(&self, target: usize, x: &StateVector, trig: &StateTrig) -> References {
+        let _ = trig;
+        self.references(target, x)
+    }
 }
 
 /// Any [`Autopilot`] as a [`Guidance`]: one copy of the autopilot per mode,
@@ -128,6 +139,12 @@ impl<A: Autopilot> Guidance for ModalAutopilot<A> {
     fn references(&self, target: usize, x: &StateVector) -> References {
         let k = target.min(self.modes.len() - 1);
         self.modes[k].references(x)
+    }
+
+    #[inline]
+    fn references_with_trig(&self, target: usize, x: &StateVector, trig: &StateTrig) -> References {
+        let k = target.min(self.modes.len() - 1);
+        self.modes[k].references_with_trig(x, trig)
     }
 }
 
@@ -414,10 +431,11 @@ fn aircraft(y: &SimState) -> StateVector {
 fn level_hold_refs(
     s: &f16_control::WaypointAutopilotSettings,
     x: &StateVector,
+    trig: &StateTrig,
     alt_ft: f64,
     vt_ftps: f64,
 ) -> References {
-    let h_dot = x[idx::VT] * flight_path_angle(x).sin();
+    let h_dot = x[idx::VT] * flight_path_angle_with_trig(trig).sin();
     let nz = s.altitude_gain * (alt_ft - x[idx::ALT]) - s.climb_rate_gain * h_dot;
     References {
         nz_g: nz.min(s.nz_limits_g[1]).max(s.nz_limits_g[0]),
@@ -460,13 +478,14 @@ impl<G: Guidance> Rhs<'_, G> {
         t: f64,
         y: &SimState,
         x: &StateVector,
+        trig: &StateTrig,
     ) -> (ControlVector, References, ControlVector) {
         let c = self.ctx;
         if c.sampled {
             return (c.frame_u, c.frame_refs, NO_LAW);
         }
         if c.d_s <= 0.0 {
-            let refs = self.guidance.references(c.tgt_now, x);
+            let refs = self.guidance.references_with_trig(c.tgt_now, x, trig);
             let i = [y[I0], y[I0 + 1], y[I0 + 2]];
             let (u, v) = self.law(x, &i, &refs);
             return (u, refs, v);
@@ -512,13 +531,20 @@ impl<G: Guidance> Rhs<'_, G> {
     /// derivative; with `need_int_refs` false (a probe of `v` only) the
     /// remote pilot's integrator references are not computed either.
     #[inline]
-    fn control(&self, t: f64, y: &SimState, x: &StateVector, need_int_refs: bool) -> Control {
+    fn control(
+        &self,
+        t: f64,
+        y: &SimState,
+        x: &StateVector,
+        trig: &StateTrig,
+        need_int_refs: bool,
+    ) -> Control {
         let x = *x;
         let i = [y[I0], y[I0 + 1], y[I0 + 2]];
         let c = self.ctx;
         match self.autonomy {
             Autonomy::Onboard => {
-                let refs = self.guidance.references(c.tgt_now, &x);
+                let refs = self.guidance.references_with_trig(c.tgt_now, &x, trig);
                 let (u, v) = self.law(&x, &i, &refs);
                 Control {
                     u,
@@ -530,7 +556,7 @@ impl<G: Guidance> Rhs<'_, G> {
             }
             Autonomy::RemoteAutopilot => {
                 let refs = if c.link_ok {
-                    self.station(t, y, &x).1
+                    self.station(t, y, &x, trig).1
                 } else {
                     match self.policy {
                         LostLinkPolicy::ZeroCommands => References {
@@ -539,7 +565,7 @@ impl<G: Guidance> Rhs<'_, G> {
                         },
                         LostLinkPolicy::HoldLast => c.held_refs,
                         LostLinkPolicy::LevelHold => {
-                            level_hold_refs(self.ap, &x, c.level_alt_ft, c.level_vt_ftps)
+                            level_hold_refs(self.ap, &x, trig, c.level_alt_ft, c.level_vt_ftps)
                         }
                     }
                 };
@@ -556,10 +582,10 @@ impl<G: Guidance> Rhs<'_, G> {
                 let now_refs = if (c.d_s <= 0.0 && c.link_ok) || c.sampled || !need_int_refs {
                     None
                 } else {
-                    Some(self.guidance.references(c.tgt_now, &x))
+                    Some(self.guidance.references_with_trig(c.tgt_now, &x, trig))
                 };
                 if c.link_ok {
-                    let (u, refs, v) = self.station(t, y, &x);
+                    let (u, refs, v) = self.station(t, y, &x, trig);
                     Control {
                         u,
                         refs,
@@ -585,7 +611,8 @@ impl<G: Guidance> Rhs<'_, G> {
                             v: NO_LAW,
                         },
                         LostLinkPolicy::LevelHold => {
-                            let lr = level_hold_refs(self.ap, &x, c.level_alt_ft, c.level_vt_ftps);
+                            let lr =
+                                level_hold_refs(self.ap, &x, trig, c.level_alt_ft, c.level_vt_ftps);
                             let fi = [y[F0], y[F0 + 1], y[F0 + 2]];
                             let (u, v) = self.law(&x, &fi, &lr);
                             Control {
@@ -605,6 +632,7 @@ impl<G: Guidance> Rhs<'_, G> {
     #[inline]
     fn eval(&self, t: f64, y: &SimState, dy: &mut SimState) -> Aux {
         let x = aircraft(y);
+        let trig = StateTrig::new(&x);
         let i = [y[I0], y[I0 + 1], y[I0 + 2]];
         let c = self.ctx;
         let Control {
@@ -613,8 +641,8 @@ impl<G: Guidance> Rhs<'_, G> {
             int_refs: d_i_refs,
             fallback,
             v,
-        } = self.control(t, y, &x, true);
-        let d = self.model.derivatives(&x, &u);
+        } = self.control(t, y, &x, &trig, true);
+        let d = self.model.derivatives_with_trig(&x, &u, &trig);
         let (ps, ny_r) = self.llc.measured_ps_nyr(&x, &d);
         dy[..NUM_STATES].copy_from_slice(&d.xdot);
         if c.sampled && self.autonomy == Autonomy::RemotePilot {
@@ -1283,7 +1311,7 @@ impl<G: Guidance> Simulator<G> {
                     // Link lost at t: hold what was arriving, set fallback.
                     let rhs = self.rhs(&ctx, c0);
                     let x = aircraft(&y);
-                    let (u, refs, _) = rhs.station(t, &y, &x);
+                    let (u, refs, _) = rhs.station(t, &y, &x, &StateTrig::new(&x));
                     let lim = channel_limits(&self.llc);
                     ctx.held_u = std::array::from_fn(|k| u[k].min(lim[k][1]).max(lim[k][0]));
                     ctx.held_refs = refs;
@@ -1748,7 +1776,8 @@ impl<G: Guidance> Simulator<G> {
         let mut v_at = |tt: f64| {
             seg.eval_into(tt, &mut yk, 0);
             *evals += 1;
-            rhs.control(tt, &yk, &aircraft(&yk), false).v
+            let x = aircraft(&yk);
+            rhs.control(tt, &yk, &x, &StateTrig::new(&x), false).v
         };
         let g = |v: &ControlVector, k: usize| past_boundary(v[k], lim[k], ctx.sat[k]);
         // Bracket on the quarter points.
