@@ -46,7 +46,7 @@ use commlink::{
     ChannelSettings, DeliveryRule, LinkModel, LinkTrace, MarkovLink, PacketChannel, SampleRng,
     StartState, Substream, substream_rng,
 };
-use f16_control::autopilot::flight_path_angle_with_trig;
+use f16_control::autopilot::sin_flight_path_angle;
 use f16_control::{
     Autopilot, AutopilotError, LowLevelController, References, Waypoint, WaypointAutopilot,
 };
@@ -244,6 +244,24 @@ struct Control {
     v: ControlVector,
 }
 
+/// What the stages of a step saw of the unsaturated command.
+#[derive(Debug, Clone, Copy)]
+struct StageWatch {
+    /// Channels whose command passed the boundary of their mode.
+    crossed: [bool; 4],
+    /// The command at the last stage evaluated (the step's end).
+    last_v: ControlVector,
+}
+
+impl Default for StageWatch {
+    fn default() -> Self {
+        Self {
+            crossed: [false; 4],
+            last_v: NO_LAW,
+        }
+    }
+}
+
 /// The saturation mode of one actuator channel, frozen between events so
 /// that the right-hand side is smooth inside every step: the instants where
 /// a command reaches or leaves its limit are located as events.
@@ -282,6 +300,24 @@ fn past_boundary(v: f64, [lo, hi]: [f64; 2], m: Sat) -> f64 {
         Sat::Hi => hi - v,
         Sat::Lo => v - lo,
     }
+}
+
+/// Whether some channel's command, now `v` (rate `rate`, 1/s) may reach
+/// the boundary of its mode within `dt_s` (s): a margin of twice the linear
+/// extrapolation; unknown values (NaN) always may.
+#[inline]
+fn may_reach_limit(
+    v: &ControlVector,
+    rate: &ControlVector,
+    sat: &[Sat; 4],
+    lim: &[[f64; 2]; 4],
+    dt_s: f64,
+) -> bool {
+    (0..4).any(|k| {
+        let g = past_boundary(v[k], lim[k], sat[k]);
+        let r = rate[k].abs();
+        !(g.is_finite() && r.is_finite()) || g + 2.0 * r * dt_s + SAT_HYSTERESIS > 0.0
+    })
 }
 
 /// The limits of the four channels `[throttle, elevator, aileron, rudder]`.
@@ -435,7 +471,7 @@ fn level_hold_refs(
     alt_ft: f64,
     vt_ftps: f64,
 ) -> References {
-    let h_dot = x[idx::VT] * flight_path_angle_with_trig(trig).sin();
+    let h_dot = x[idx::VT] * sin_flight_path_angle(trig);
     let nz = s.altitude_gain * (alt_ft - x[idx::ALT]) - s.climb_rate_gain * h_dot;
     References {
         nz_g: nz.min(s.nz_limits_g[1]).max(s.nz_limits_g[0]),
@@ -1196,6 +1232,14 @@ impl<G: Guidance> Simulator<G> {
         }
         let mut next_delayed = 0usize;
         let fixed_events = [eps_up_s, d_s];
+        // The applied command reads the history only (remote pilot,
+        // continuous station, link on): see the prediction below.
+        let history_command = autonomy == Autonomy::RemotePilot && d_s > 0.0;
+        // The unsaturated command at t and its rate over the last step (1/s;
+        // NaN: unknown), to skip the probe where no limit is near.
+        let mut v_now: ControlVector = NO_LAW;
+        let mut v_rate: ControlVector = NO_LAW;
+        let lim_all = channel_limits(&self.llc);
 
         let mut y: SimState = [0.0; SIM_STATES];
         y[..NUM_STATES].copy_from_slice(&self.x0);
@@ -1336,6 +1380,7 @@ impl<G: Guidance> Simulator<G> {
             }
             if changed {
                 aux = self.eval_settled(&mut ctx, c0, t, &y, &mut f0, &mut evals);
+                v_now = aux.v;
             }
             // --- end of run? ---
             if let Some(tc) = completed_at {
@@ -1403,26 +1448,60 @@ impl<G: Guidance> Simulator<G> {
             let h_try = if land { remaining } else { h };
             let t1 = if land { t_stop } else { t + h_try };
 
+            // --- saturation switches known in advance ---
+            // The remote pilot's command up to `t + D` is a function of the
+            // history alone: a switch there is found before the step (one
+            // probe at its end, a search only when it shows a crossing), so
+            // the step lands on it instead of being thrown away.
+            if history_command
+                && ctx.link_ok
+                && switch_stop.is_none()
+                && switches_here < 8
+                && t1 <= t + d_s
+                && t1 - eps_up_s >= 0.0
+                && may_reach_limit(&v_now, &v_rate, &ctx.sat, &lim_all, t1 - t)
+            {
+                let before = evals;
+                let found = self.predict_switch(&ctx, c0, &y, t, t1, &mut evals);
+                search_evals += evals - before;
+                match found {
+                    Some((ts, k, m)) if ts <= t => {
+                        ctx.sat[k] = m;
+                        switches_here += 1;
+                        aux = self.rhs(&ctx, c0).eval(t, &y, &mut f0);
+                        evals += 1;
+                        continue;
+                    }
+                    Some(found) if found.0 < t1 => {
+                        switch_stop = Some(found);
+                        continue;
+                    }
+                    _ => {}
+                }
+            }
+
             // --- one step (with a corrector pass when the delay overlaps) ---
             let mut step: Step<SIM_STATES>;
             let crossed: [bool; 4];
+            let v_end: ControlVector;
             {
                 let mut n_ev = 0u64;
                 let overlap = d_s > 0.0 && t1 - d_s > t;
                 let passes = if overlap { 2 } else { 1 };
-                let mut cr = [false; 4];
+                let mut cr = StageWatch::default();
                 step = self.one_step(
                     &ctx, c0, t, &y, &f0, h_try, adaptive, rtol, atol, &mut n_ev, &mut cr,
                 );
                 for _ in 1..passes {
                     corrector_passes += 1;
                     self.hist.tentative = Some(step.segment);
-                    cr = [false; 4];
+                    cr = StageWatch::default();
                     step = self.one_step(
                         &ctx, c0, t, &y, &f0, h_try, adaptive, rtol, atol, &mut n_ev, &mut cr,
                     );
                 }
-                crossed = cr;
+                crossed = cr.crossed;
+                v_end = cr.last_v;
                 self.hist.tentative = None;
                 evals += n_ev;
             }
@@ -1456,7 +1535,8 @@ impl<G: Guidance> Simulator<G> {
             if !forced_switch && switches_here < 8 && crossed.iter().any(|&c| c) {
                 self.hist.tentative = Some(seg);
                 let before = evals;
-                let found = self.locate_switch(&ctx, c0, &seg, t, t1, crossed, &mut evals);
+                let found =
+                    self.locate_switch(&ctx, c0, Some(&seg), &y, t, t1, crossed, 4, &mut evals);
                 search_evals += evals - before;
                 self.hist.tentative = None;
                 match found {
@@ -1543,6 +1623,10 @@ impl<G: Guidance> Simulator<G> {
                     self.hist.segs.pop_front();
                 }
             }
+            for k in 0..4 {
+                v_rate[k] = (v_end[k] - v_now[k]) / (t1 - t);
+            }
+            v_now = v_end;
             y = step.y1;
             f0 = step.f1;
             t = t1;
@@ -1753,41 +1837,76 @@ impl<G: Guidance> Simulator<G> {
         self.rhs(ctx, c0).eval(t, y, f0)
     }
 
+    /// A saturation switch of the history-only command in `(t0, t1]`: one
+    /// probe at `t1`, and the search of [`Self::locate_switch`] only if some
+    /// channel is past its boundary there. A switch that enters and leaves
+    /// inside the interval is left to the step's own stage check.
+    fn predict_switch(
+        &self,
+        ctx: &Ctx,
+        c0: ControlVector,
+        y0: &SimState,
+        t0: f64,
+        t1: f64,
+        evals: &mut u64,
+    ) -> Option<(f64, usize, Sat)> {
+        let lim = channel_limits(&self.llc);
+        let x = aircraft(y0);
+        *evals += 1;
+        let v = self
+            .rhs(ctx, c0)
+            .control(t1, y0, &x, &StateTrig::new(&x), false)
+            .v;
+        let crossed: [bool; 4] =
+            std::array::from_fn(|k| past_boundary(v[k], lim[k], ctx.sat[k]) > SAT_HYSTERESIS);
+        if !crossed.iter().any(|&c| c) {
+            return None;
+        }
+        // The crossing is seen at t1: one bracket, no scan.
+        self.locate_switch(ctx, c0, None, y0, t0, t1, crossed, 1, evals)
+    }
+
     /// The first instant in `(t0, t1]` where the unsaturated command of a
     /// channel flagged in `crossed` passes the boundary of its mode, on the
-    /// step's dense output, with the channel and its new mode. `None` if
-    /// the dense output shows no crossing (the flag came from a stage
-    /// state only).
+    /// step's dense output `seg`, with the channel and its new mode. `None`
+    /// if the dense output shows no crossing (the flag came from a stage
+    /// state only). Without `seg` the command is read with the state held
+    /// at `y0`: for a command that depends on the history only (the remote
+    /// pilot's, up to `D` ahead).
     #[allow(clippy::too_many_arguments, reason = "internal event helper")]
     fn locate_switch(
         &self,
         ctx: &Ctx,
         c0: ControlVector,
-        seg: &Segment<SIM_STATES>,
+        seg: Option<&Segment<SIM_STATES>>,
+        y0: &SimState,
         t0: f64,
         t1: f64,
         crossed: [bool; 4],
+        pieces: u32,
         evals: &mut u64,
     ) -> Option<(f64, usize, Sat)> {
         let rhs = self.rhs(ctx, c0);
         let lim = channel_limits(&self.llc);
-        let mut yk = [0.0; SIM_STATES];
+        let mut yk = *y0;
         // Probes need the command only, not the aircraft's derivative.
         let mut v_at = |tt: f64| {
-            seg.eval_into(tt, &mut yk, 0);
+            if let Some(seg) = seg {
+                seg.eval_into(tt, &mut yk, 0);
+            }
             *evals += 1;
             let x = aircraft(&yk);
             rhs.control(tt, &yk, &x, &StateTrig::new(&x), false).v
         };
         let g = |v: &ControlVector, k: usize| past_boundary(v[k], lim[k], ctx.sat[k]);
-        // Bracket on the quarter points.
+        // Bracket on `pieces` equal parts.
         let mut prev = t0;
         let mut g_prev = v_at(t0);
-        for q in 1..=4 {
-            let tq = if q == 4 {
+        for q in 1..=pieces {
+            let tq = if q == pieces {
                 t1
             } else {
-                t0 + (t1 - t0) * f64::from(q) / 4.0
+                t0 + (t1 - t0) * f64::from(q) / f64::from(pieces)
             };
             let vq = v_at(tq);
             let mut best: Option<(f64, usize, Sat)> = None;
@@ -1854,18 +1973,19 @@ impl<G: Guidance> Simulator<G> {
         rtol: f64,
         atol: f64,
         evals: &mut u64,
-        crossed: &mut [bool; 4],
+        watch: &mut StageWatch,
     ) -> Step<SIM_STATES> {
         let rhs = self.rhs(ctx, c0);
         let lim = channel_limits(&self.llc);
         let mut f = |tt: f64, yy: &SimState, dy: &mut SimState| {
             *evals += 1;
             let a = rhs.eval(tt, yy, dy);
-            for k in 0..4 {
+            for (k, crossed) in watch.crossed.iter_mut().enumerate() {
                 if past_boundary(a.v[k], lim[k], ctx.sat[k]) > SAT_HYSTERESIS {
-                    crossed[k] = true;
+                    *crossed = true;
                 }
             }
+            watch.last_v = a.v;
         };
         if adaptive {
             dopri5_step(&mut f, t, y, f0, h, rtol, atol, N_ERR)
