@@ -176,3 +176,34 @@ fn manifest_records_the_simulator_settings() {
     assert_eq!(r["cycle_rate_per_s"], 1.0);
     assert_eq!(r["method"]["integrator"], "dopri5");
 }
+
+#[test]
+fn a_sampled_station_with_jitter_is_recorded_and_bit_identical_across_threads() {
+    use mission_mc::sim::{Jitter, SampledStation, Station};
+    let mut f = factory();
+    f.settings.autonomy = Autonomy::RemoteAutopilot;
+    f.settings.station = Station::Sampled(SampledStation {
+        jitter: Jitter::Uniform { half_width_s: 0.01 },
+        ..SampledStation::at(50.0)
+    });
+    let s = SweepSettings {
+        samples: 4,
+        ..settings(1)
+    };
+    let one = sweep(&scratch("sampled-1"), &s, &f);
+    let two = sweep(
+        &scratch("sampled-2"),
+        &SweepSettings {
+            samples: 4,
+            ..settings(2)
+        },
+        &f,
+    );
+    assert_eq!(bits(&one), bits(&two));
+    let r = f.describe();
+    assert_eq!(r["station"]["station"], "sampled");
+    assert_eq!(r["station"]["frame_rate_hz"], 50.0);
+    assert_eq!(r["station"]["jitter"], "uniform");
+    assert_eq!(r["station"]["jitter_s"], 0.01);
+    assert_eq!(r["station"]["overtaking"], "drop-stale");
+}

@@ -333,7 +333,11 @@ fn station_json(station: Station) -> serde_json::Value {
             "frame_rate_hz": st.frame_rate_hz,
             "jitter": st.jitter.name(),
             "jitter_s": st.jitter.width_s(),
-            "overtaking": format!("{:?}", st.overtaking),
+            "overtaking": match st.overtaking {
+                commlink::OvertakingRule::DropStale => "drop-stale",
+                commlink::OvertakingRule::Fifo => "fifo",
+                commlink::OvertakingRule::DeliverOutOfOrder => "out-of-order",
+            },
             "lost_link_timeout_s": st.lost_link_timeout_s,
         }),
     }
