@@ -469,7 +469,11 @@ fn main() -> Result<()> {
                             s.p_a,
                             s.eps_s,
                             1e3 * own,
-                            if ill_conditioned { " (ill-conditioned)" } else { "" }
+                            if ill_conditioned {
+                                " (ill-conditioned)"
+                            } else {
+                                ""
+                            }
                         );
                     }
                 }
