@@ -99,6 +99,12 @@ enum Mode {
         /// tolerance's effect.
         #[arg(long)]
         perturb: Option<f64>,
+        /// Fly this availability instead of the sample's.
+        #[arg(long)]
+        p_a: Option<f64>,
+        /// Fly this latency (s) instead of the sample's.
+        #[arg(long)]
+        eps: Option<f64>,
     },
     /// Default tolerance vs a tenfold tighter one.
     Audit {
@@ -305,8 +311,15 @@ fn main() -> Result<()> {
                 );
             }
         }
-        Mode::Converge { index, perturb } => {
-            let spec = Design::default().spec(cli.seed, index)?;
+        Mode::Converge {
+            index,
+            perturb,
+            p_a,
+            eps,
+        } => {
+            let mut spec = Design::default().spec(cli.seed, index)?;
+            spec.p_a = p_a.unwrap_or(spec.p_a);
+            spec.eps_s = eps.unwrap_or(spec.eps_s);
             println!(
                 "sample i={index} P_A={:.3} eps={:.3} mission={} autonomy={}",
                 spec.p_a,
