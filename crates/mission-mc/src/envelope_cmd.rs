@@ -7,6 +7,7 @@ use clap::Args;
 use mission_mc::envelope::{EnvelopeReport, EnvelopeSettings, build_report, write_report};
 use mission_mc::plot::{Field, MapKind, communicability_plot, heatmap, latency_limit_plot};
 use mission_mc::sweep::read_sweep;
+use rcp_metrics::LinkFamily;
 
 /// Flags of the envelope analysis shared by `rpas envelope` and `rpas report`.
 #[derive(Debug, Clone, Args)]
@@ -35,7 +36,7 @@ pub(crate) struct EnvelopeFlags {
 }
 
 impl EnvelopeFlags {
-    fn settings(&self, cycle_rate_per_s: f64) -> Result<EnvelopeSettings> {
+    fn settings(&self, link_family: LinkFamily) -> Result<EnvelopeSettings> {
         let s = EnvelopeSettings {
             resolutions: self.resolutions.clone(),
             levels: self.levels.clone(),
@@ -44,7 +45,7 @@ impl EnvelopeFlags {
             comm_eps_interval_s: self.comm_eps_interval,
             latency_pa_bins: self.latency_pa_bins,
             latency_eps_bins: self.latency_eps_bins,
-            cycle_rate_per_s,
+            link_family,
             ..EnvelopeSettings::default()
         };
         s.validate()?;
@@ -86,13 +87,20 @@ pub(crate) fn envelope_dir(
 ) -> Result<(EnvelopeReport, Vec<Figure>)> {
     let (manifest, rows) =
         read_sweep(dir).with_context(|| format!("read sweep {}", dir.display()))?;
-    let cycle = manifest
-        .fingerprint
-        .runner
-        .get("cycle_rate_per_s")
-        .and_then(serde_json::Value::as_f64)
-        .unwrap_or(1.0);
-    let settings = flags.settings(cycle)?;
+    // The sweep's own link family, as its manifest records it (a sweep
+    // without one, e.g. of the test double, has the paper's).
+    let runner = &manifest.fingerprint.runner;
+    let number = |key: &str| runner.get(key).and_then(serde_json::Value::as_f64);
+    let family = match (number("cycle_rate_per_s"), number("mean_outage_s")) {
+        (_, Some(t)) => LinkFamily::mean_outage(t)
+            .with_context(|| format!("the manifest's mean_outage_s = {t}"))?,
+        (Some(nu), None) => LinkFamily::CycleRate(
+            rcp_metrics::Rate::new_named("cycle_rate_per_s", nu)
+                .with_context(|| format!("the manifest's cycle_rate_per_s = {nu}"))?,
+        ),
+        (None, None) => LinkFamily::paper(),
+    };
+    let settings = flags.settings(family)?;
     let report = build_report(&manifest, &rows, &settings)?;
     write_report(out, &report)?;
     let mut figs = Vec::new();

@@ -76,10 +76,20 @@ fn communicability_uses_the_papers_tau_msg_and_intervals() {
     let s = EnvelopeSettings::default();
     assert_relative_eq!(s.tau_msg_s().unwrap(), 448.0 / 2400.0);
     // P_comm = P_A exp(-(1 - P_A)(tau + eps)) with lambda_on + lambda_off = 1.
-    let pc = p_comm(0.9, 0.05, 448.0 / 2400.0, 1.0).unwrap();
+    let pc = p_comm(0.9, 0.05, 448.0 / 2400.0, rcp_metrics::LinkFamily::paper()).unwrap();
     assert_relative_eq!(
         pc,
         0.9 * (-0.1_f64 * (448.0 / 2400.0 + 0.05)).exp(),
+        max_relative = 1e-12
+    );
+    // A sweep made with a fixed mean outage (1 / lambda_on = 2 s) has
+    // lambda_off = lambda_on (1 - P_A) / P_A instead.
+    let family = rcp_metrics::LinkFamily::mean_outage(2.0).unwrap();
+    let pc2 = p_comm(0.9, 0.05, 448.0 / 2400.0, family).unwrap();
+    let lambda_off: f64 = 0.5 * 0.1 / 0.9;
+    assert_relative_eq!(
+        pc2,
+        0.9 * (-lambda_off * (448.0 / 2400.0 + 0.05)).exp(),
         max_relative = 1e-12
     );
     let rows = vec![

@@ -26,7 +26,7 @@ mod output;
 
 pub use output::{EnvelopeReport, build_report, write_report};
 
-use rcp_metrics::{Bitrate, LinkRates, Seconds, transaction_time};
+use rcp_metrics::{Bitrate, LinkFamily, Seconds, transaction_time};
 use serde::Serialize;
 
 use crate::sweep::SampleRow;
@@ -47,9 +47,12 @@ pub struct EnvelopeSettings {
     pub message_bits: f64,
     /// Bitrate `R_bitrate` (bit/s). By default `2400` (VHF ACARS, the paper).
     pub bitrate_bits_per_s: f64,
-    /// Cycle rate `lambda_on + lambda_off` (1/s) of the link. By default `1`
-    /// (the paper).
-    pub cycle_rate_per_s: f64,
+    /// How `P_A` maps to the link's rates: the sweep's own family (a cycle
+    /// rate `lambda_on + lambda_off`, or a mean outage `1 / lambda_on`). By
+    /// default the paper's `lambda_on + lambda_off = 1/s`. Written as
+    /// `{"cycle_rate_per_s": nu}` or `{"mean_outage_s": t}`.
+    #[serde(serialize_with = "serialize_family")]
+    pub link_family: LinkFamily,
     /// Width (s) of the latency intervals of the communicability analysis.
     /// By default `0.01` (the paper).
     pub comm_eps_interval_s: f64,
@@ -65,6 +68,19 @@ pub struct EnvelopeSettings {
     pub latency_eps_bins: usize,
 }
 
+fn serialize_family<S: serde::Serializer>(f: &LinkFamily, s: S) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeMap;
+    let mut m = s.serialize_map(Some(1))?;
+    match f {
+        LinkFamily::CycleRate(nu) => m.serialize_entry("cycle_rate_per_s", &nu.get())?,
+        LinkFamily::OutageRate(lambda_on) => {
+            m.serialize_entry("mean_outage_s", &(1.0 / lambda_on.get()))?;
+        }
+        other => m.serialize_entry("link_family", &format!("{other:?}"))?,
+    }
+    m.end()
+}
+
 impl Default for EnvelopeSettings {
     fn default() -> Self {
         Self {
@@ -72,7 +88,7 @@ impl Default for EnvelopeSettings {
             z: Z_95,
             message_bits: 448.0,
             bitrate_bits_per_s: 2400.0,
-            cycle_rate_per_s: 1.0,
+            link_family: LinkFamily::paper(),
             comm_eps_interval_s: 0.01,
             comm_bin_width: 0.02,
             levels: vec![0.95, 0.99],
@@ -148,13 +164,6 @@ impl EnvelopeSettings {
                 "bitrate",
                 self.bitrate_bits_per_s.to_string(),
                 "finite and > 0 bit/s",
-            );
-        }
-        if !(self.cycle_rate_per_s.is_finite() && self.cycle_rate_per_s > 0.0) {
-            return bad(
-                "cycle-rate",
-                self.cycle_rate_per_s.to_string(),
-                "finite and > 0 1/s",
             );
         }
         if !(self.comm_eps_interval_s.is_finite() && self.comm_eps_interval_s > 0.0) {
@@ -429,19 +438,18 @@ pub struct CommRow {
     pub time_std_s: Option<f64>,
 }
 
-/// `P_comm` of one run: `P_A exp(-lambda_off (tau_msg + eps))` with
-/// `lambda_on + lambda_off = cycle_rate`.
+/// `P_comm` of one run: `P_A exp(-lambda_off (tau_msg + eps))` with the
+/// rates of availability `P_A` in the link family `family` (the sweep's).
 ///
 /// # Errors
-/// [`EnvelopeError::Rcp`] for an availability outside `[0, 1]` or a bad
-/// cycle rate.
+/// [`EnvelopeError::Rcp`] for an availability outside `[0, 1]`.
 pub fn p_comm(
     p_a: f64,
     eps_s: f64,
     tau_msg_s: f64,
-    cycle_rate_per_s: f64,
+    family: LinkFamily,
 ) -> Result<f64, EnvelopeError> {
-    let link = LinkRates::from_availability(p_a, cycle_rate_per_s)?;
+    let link = family.with_availability(p_a)?;
     Ok(link
         .communicability(
             Seconds::new_named("tau_msg_s", tau_msg_s)?,
@@ -468,7 +476,7 @@ pub fn communicability_table(
     let mut cells: std::collections::BTreeMap<(u64, u64), (Acc, f64)> =
         std::collections::BTreeMap::new();
     for r in rows {
-        let pc = p_comm(r.spec.p_a, r.spec.eps_s, tau, settings.cycle_rate_per_s)?;
+        let pc = p_comm(r.spec.p_a, r.spec.eps_s, tau, settings.link_family)?;
         // Interval (j w, (j + 1) w], eps = 0 in the first.
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let j = ((r.spec.eps_s / w - 1e-9).ceil() - 1.0).max(0.0) as u64;
