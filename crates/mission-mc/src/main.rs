@@ -10,7 +10,8 @@
 //!   design.
 //!
 //! Bad flags (unknown, malformed or out of range) print a message naming the
-//! flag and the allowed range and exit with code 2.
+//! flag and the allowed range and exit with code 2; a failure of the file
+//! system (a file that cannot be read or written) exits with code 1.
 
 use std::process::ExitCode;
 
@@ -80,8 +81,17 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            // Every error reachable today comes from user input.
-            ExitCode::from(2)
+            exit_code(&e)
         }
     }
+}
+
+/// 1 for a failure of the file system (a file that cannot be read or
+/// written, a full disk), 2 for bad input (a flag, a value out of range, a
+/// malformed mission file or sweep).
+fn exit_code(e: &anyhow::Error) -> ExitCode {
+    let io = e
+        .chain()
+        .any(|cause| cause.downcast_ref::<std::io::Error>().is_some());
+    ExitCode::from(if io { 1 } else { 2 })
 }

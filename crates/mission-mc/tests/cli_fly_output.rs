@@ -107,3 +107,24 @@ fn bad_extensions_exit_2_naming_the_flag() {
     assert!(!txt.exists() && !jpg.exists());
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn an_unwritable_output_exits_1_and_names_the_file() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rpas"))
+        .args([
+            "fly",
+            "--mission",
+            "paper-s2",
+            "--trajectory",
+            "/nonexistent-dir-rpas/run.csv",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "a file-system failure is not bad input"
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("/nonexistent-dir-rpas/run.csv"), "{err}");
+}
