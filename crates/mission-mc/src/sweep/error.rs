@@ -75,15 +75,16 @@ pub enum SweepError {
         reason: String,
     },
     /// A runner could not be built or could not fly a sample.
-    #[error("runner failed{}: {source}", sample.map(|i| format!(" on sample {i}")).unwrap_or_default())]
+    #[error("runner failed{}", sample.map(|i| format!(" on sample {i}")).unwrap_or_default())]
     Runner {
         /// The sample's index, if the failure was on a sample.
         sample: Option<u64>,
         /// The runner's error.
         source: super::RunnerError,
     },
-    /// A file could not be read or written.
-    #[error("{}: {source}", path.display())]
+    /// A file could not be read or written (the cause is the error's
+    /// source).
+    #[error("cannot read or write {}", path.display())]
     Io {
         /// The file or directory.
         path: PathBuf,
@@ -98,8 +99,9 @@ pub enum SweepError {
         /// The error's message.
         message: String,
     },
-    /// A manifest could not be parsed or written.
-    #[error("{}: {source}", path.display())]
+    /// A manifest could not be parsed or written (the cause is the error's
+    /// source).
+    #[error("bad manifest {}", path.display())]
     Json {
         /// The file.
         path: PathBuf,
