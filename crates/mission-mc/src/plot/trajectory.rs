@@ -82,6 +82,69 @@ pub fn track_figure(
     Ok(vec![png, svg])
 }
 
+/// The corner of the overhead plot for the legend: the one whose box (the
+/// legend's size, estimated as 45% of the width and 4% of the height per
+/// run) covers no waypoint label and the fewest track points; ties go to
+/// the upper left.
+fn legend_corner(
+    (x_lo, x_hi): (f64, f64),
+    (y_lo, y_hi): (f64, f64),
+    waypoints_ft: &[(f64, f64, f64)],
+    tracks: &[Track],
+) -> SeriesLabelPosition {
+    #[allow(clippy::cast_precision_loss, reason = "a handful of runs")]
+    let rows = tracks.len() as f64;
+    let (w, h) = (
+        0.45 * (x_hi - x_lo),
+        (0.04 * rows + 0.03).min(0.9) * (y_hi - y_lo),
+    );
+    let corners = [
+        (
+            SeriesLabelPosition::UpperLeft,
+            (x_lo, x_lo + w),
+            (y_hi - h, y_hi),
+        ),
+        (
+            SeriesLabelPosition::UpperRight,
+            (x_hi - w, x_hi),
+            (y_hi - h, y_hi),
+        ),
+        (
+            SeriesLabelPosition::LowerLeft,
+            (x_lo, x_lo + w),
+            (y_lo, y_lo + h),
+        ),
+        (
+            SeriesLabelPosition::LowerRight,
+            (x_hi - w, x_hi),
+            (y_lo, y_lo + h),
+        ),
+    ];
+    let inside = |(a, b): (f64, f64), (c, d): (f64, f64), x: f64, y: f64| {
+        (a..=b).contains(&x) && (c..=d).contains(&y)
+    };
+    let cost = |xs: (f64, f64), ys: (f64, f64)| {
+        let wps = waypoints_ft
+            .iter()
+            .filter(|p| inside(xs, ys, p.0, p.1))
+            .count();
+        let pts = tracks
+            .iter()
+            .flat_map(|t| t.points.iter())
+            .filter(|p| inside(xs, ys, p.1, p.2))
+            .count();
+        (wps, pts)
+    };
+    let mut best = (SeriesLabelPosition::UpperLeft, (usize::MAX, usize::MAX));
+    for (pos, xs, ys) in corners {
+        let c = cost(xs, ys);
+        if c < best.1 {
+            best = (pos, c);
+        }
+    }
+    best.0
+}
+
 /// What [`draw`] needs besides the drawing area.
 struct Frame<'a> {
     title: &'a str,
@@ -205,8 +268,9 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, f: &Frame<'_>) -> Res
             }
         }
     }
+    let corner = legend_corner((e_lo, e_hi), (n_lo, n_hi), waypoints_ft, tracks);
     top.configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
+        .position(corner)
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .label_font(("sans-serif", 13))
@@ -229,4 +293,31 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, f: &Frame<'_>) -> Res
             .map_err(|x| e(&x))?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_legend_avoids_waypoints_and_tracks() {
+        let track = |pts: Vec<(f64, f64)>| Track {
+            label: String::new(),
+            success: true,
+            points: pts.into_iter().map(|(e, n)| (0.0, e, n, 4000.0)).collect(),
+        };
+        // A waypoint in the upper left: not there.
+        let c = legend_corner((0.0, 10.0), (0.0, 10.0), &[(1.0, 9.9, 0.0)], &[]);
+        assert!(!matches!(c, SeriesLabelPosition::UpperLeft));
+        // A track along the top edge and the left edge: the lower right.
+        let along: Vec<(f64, f64)> = (0..=100)
+            .map(|k| (0.1 * f64::from(k), 9.9))
+            .chain((0..=100).map(|k| (0.1, 0.1 * f64::from(k))))
+            .collect();
+        let c = legend_corner((0.0, 10.0), (0.0, 10.0), &[], &[track(along)]);
+        assert!(matches!(c, SeriesLabelPosition::LowerRight), "{c:?}");
+        // Nothing in the way: the upper left.
+        let c = legend_corner((0.0, 10.0), (0.0, 10.0), &[], &[]);
+        assert!(matches!(c, SeriesLabelPosition::UpperLeft));
+    }
 }
