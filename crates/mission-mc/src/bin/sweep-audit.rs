@@ -136,6 +136,23 @@ fn factory(cli: &Cli) -> Result<SimRunnerFactory> {
     Ok(f)
 }
 
+/// `method` with its tolerances divided by `tol_div` and its largest step
+/// multiplied by `h_mul`; RK4's fixed step is divided by `tol_div`.
+fn scaled(method: Method, tol_div: f64, h_mul: f64) -> Method {
+    match method {
+        Method::Dopri5 {
+            rtol,
+            atol,
+            h_max_s,
+        } => Method::Dopri5 {
+            rtol: rtol / tol_div,
+            atol: atol / tol_div,
+            h_max_s: h_max_s * h_mul,
+        },
+        Method::Rk4 { h_s } => Method::Rk4 { h_s: h_s / tol_div },
+    }
+}
+
 fn specs(seed: u64, samples: u64) -> Result<Vec<SampleSpec>> {
     let design = Design::default();
     (0..samples).map(|i| Ok(design.spec(seed, i)?)).collect()
@@ -255,17 +272,11 @@ fn main() -> Result<()> {
             eps_step,
         } => {
             let mut half = f.clone();
+            // Halving the step: a 5th-order method's tolerances / 2^5 and
+            // h_max halved; RK4's step halved.
             half.settings.method = match f.settings.method {
-                Method::Dopri5 {
-                    rtol,
-                    atol,
-                    h_max_s,
-                } => Method::Dopri5 {
-                    rtol: rtol / 32.0,
-                    atol: atol / 32.0,
-                    h_max_s: 0.5 * h_max_s,
-                },
-                Method::Rk4 { h_s } => Method::Rk4 { h_s: 0.5 * h_s },
+                Method::Rk4 { .. } => scaled(f.settings.method, 2.0, 1.0),
+                Method::Dopri5 { .. } => scaled(f.settings.method, 32.0, 0.5),
             };
             let n = ((eps_max - eps_min) / eps_step).round();
             if !(n.is_finite() && (0.0..=100_000.0).contains(&n)) {
@@ -393,18 +404,7 @@ fn main() -> Result<()> {
         }
         Mode::Audit { samples, factor } => {
             let mut tight = f.clone();
-            tight.settings.method = match f.settings.method {
-                Method::Dopri5 {
-                    rtol,
-                    atol,
-                    h_max_s,
-                } => Method::Dopri5 {
-                    rtol: rtol / factor,
-                    atol: atol / factor,
-                    h_max_s,
-                },
-                Method::Rk4 { h_s } => Method::Rk4 { h_s: h_s / factor },
-            };
+            tight.settings.method = scaled(f.settings.method, factor, 1.0);
             let mut a: SimRunner = f.build().map_err(|e| anyhow::anyhow!("{e}"))?;
             let mut b: SimRunner = tight.build().map_err(|e| anyhow::anyhow!("{e}"))?;
             // The mission's own conditioning: the tight run again with the
