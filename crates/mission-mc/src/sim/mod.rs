@@ -1466,10 +1466,8 @@ impl<G: Guidance> Simulator<G> {
                 search_evals += evals - before;
                 match found {
                     Some((ts, k, m)) if ts <= t => {
-                        ctx.sat[k] = m;
+                        aux = self.switch_mode(&mut ctx, c0, k, m, t, &y, &mut f0, &mut evals);
                         switches_here += 1;
-                        aux = self.rhs(&ctx, c0).eval(t, &y, &mut f0);
-                        evals += 1;
                         continue;
                     }
                     Some(found) if found.0 < t1 => {
@@ -1542,10 +1540,8 @@ impl<G: Guidance> Simulator<G> {
                 match found {
                     Some((ts, k, m)) if ts <= t => {
                         // Already past the boundary at t: switch now.
-                        ctx.sat[k] = m;
+                        aux = self.switch_mode(&mut ctx, c0, k, m, t, &y, &mut f0, &mut evals);
                         switches_here += 1;
-                        aux = self.rhs(&ctx, c0).eval(t, &y, &mut f0);
-                        evals += 1;
                         continue;
                     }
                     Some((ts, k, m)) if ts < t1 => {
@@ -1647,9 +1643,7 @@ impl<G: Guidance> Simulator<G> {
                     switch_at_end
                 }
                 .unwrap_or((0, ctx.sat[0]));
-                ctx.sat[k] = m;
-                aux = self.rhs(&ctx, c0).eval(t, &y, &mut f0);
-                evals += 1;
+                aux = self.switch_mode(&mut ctx, c0, k, m, t, &y, &mut f0, &mut evals);
             }
             if forced || captured_at_end {
                 capture_stop = None;
@@ -1811,6 +1805,25 @@ impl<G: Guidance> Simulator<G> {
         out[4..8].copy_from_slice(&refs.to_array());
         out[8..].copy_from_slice(&st.e);
         out
+    }
+
+    /// Channel `k` switches to saturation mode `m` at `(t, y)`: the
+    /// right-hand side there in the new mode, into `f0`.
+    #[allow(clippy::too_many_arguments, reason = "internal event helper")]
+    fn switch_mode(
+        &self,
+        ctx: &mut Ctx,
+        c0: ControlVector,
+        k: usize,
+        m: Sat,
+        t: f64,
+        y: &SimState,
+        f0: &mut SimState,
+        evals: &mut u64,
+    ) -> Aux {
+        ctx.sat[k] = m;
+        *evals += 1;
+        self.rhs(ctx, c0).eval(t, y, f0)
     }
 
     /// The right-hand side at `(t, y)` into `f0` after setting the
