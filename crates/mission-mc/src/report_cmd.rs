@@ -240,6 +240,17 @@ fn trajectory_figures(args: &ReportArgs) -> Result<Vec<Figure>> {
     Ok(figs)
 }
 
+/// One figure of the index: its PNG (relative to `out`) and its caption
+/// after `prefix`.
+fn figure_html(h: &mut String, out: &Path, f: &Figure, prefix: &str) {
+    let _ = write!(
+        h,
+        "<figure><img src=\"{}\"><figcaption>{prefix}{}</figcaption></figure>",
+        rel(out, &f.png),
+        f.caption
+    );
+}
+
 fn rel(out: &Path, p: &Path) -> String {
     p.strip_prefix(out)
         .unwrap_or(p)
@@ -318,33 +329,18 @@ fn index_html(
     for (split, _, figs) in results {
         let _ = write!(h, "<h2>{split}</h2>");
         for f in figs {
-            let _ = write!(
-                h,
-                "<figure><img src=\"{}\"><figcaption>{split}: {}</figcaption></figure>",
-                rel(out, &f.png),
-                f.caption
-            );
+            figure_html(&mut h, out, f, &format!("{split}: "));
         }
     }
     h.push_str("<h2>Difference maps</h2>");
     for f in diffs {
-        let _ = write!(
-            h,
-            "<figure><img src=\"{}\"><figcaption>{}</figcaption></figure>",
-            rel(out, &f.png),
-            f.caption
-        );
+        figure_html(&mut h, out, f, "");
     }
     if !trajectories.is_empty() {
         h.push_str("<h2>Trajectories</h2>");
     }
     for f in trajectories {
-        let _ = write!(
-            h,
-            "<figure><img src=\"{}\"><figcaption>{}</figcaption></figure>",
-            rel(out, &f.png),
-            f.caption
-        );
+        figure_html(&mut h, out, f, "");
     }
     h.push_str("</body></html>\n");
     h
