@@ -48,6 +48,21 @@ fn wilson_interval_matches_published_values() {
 }
 
 #[test]
+fn wilson_interval_contains_the_observed_rate_for_every_count() {
+    for n in 1..=400_u64 {
+        for s in 0..=n {
+            #[allow(clippy::cast_precision_loss)]
+            let p = s as f64 / n as f64;
+            let (lo, hi) = wilson_interval(s, n, Z_95).unwrap();
+            assert!(
+                0.0 <= lo && lo <= p && p <= hi && hi <= 1.0,
+                "{s}/{n}: [{lo:e}, {hi:e}] does not hold {p}"
+            );
+        }
+    }
+}
+
+#[test]
 fn histogram_counts_rates_and_times_per_bin() {
     // Bin (P_A 0.5..0.75, eps 0..0.05): 3 runs, 2 successes at 80 and 84 s.
     let rows = vec![

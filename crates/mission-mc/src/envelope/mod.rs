@@ -216,6 +216,8 @@ impl EnvelopeSettings {
 /// `(p + z^2/2n -/+ z sqrt(p(1-p)/n + z^2/4n^2)) / (1 + z^2/n)`, `p = s/n`.
 ///
 /// Returns `None` for `n = 0`; `successes` above `n` are clamped to `n`.
+/// The interval always contains `p` (clamped so that round-off cannot put
+/// `lo` a few ulps above `p = 0`, as it did for `0` of `1..=4` runs).
 #[must_use]
 pub fn wilson_interval(successes: u64, n: u64, z: f64) -> Option<(f64, f64)> {
     if n == 0 {
@@ -228,7 +230,7 @@ pub fn wilson_interval(successes: u64, n: u64, z: f64) -> Option<(f64, f64)> {
     let denom = 1.0 + z2 / n;
     let centre = (p + z2 / (2.0 * n)) / denom;
     let half = z * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt() / denom;
-    Some(((centre - half).max(0.0), (centre + half).min(1.0)))
+    Some(((centre - half).clamp(0.0, p), (centre + half).clamp(p, 1.0)))
 }
 
 /// One bin of a 2-D histogram over `(eps, P_A)`.

@@ -1,0 +1,47 @@
+//! The Python module `rpas_c2` (its Rust extension `rpas_c2._rpas_c2`):
+//! the toolkit from Jupyter, pandas and polars, backed by the same Rust
+//! crates as the `rpas` program (no second implementation).
+//!
+//! - `rcp(...)`: the closed-form RCP metrics, the dict of `rpas rcp --json`
+//!   ([`mission_mc::rcp`]).
+//! - `missions()`, `Mission`: the presets and mission files, waypoints
+//!   editable ([`mission_sim::Mission`]).
+//! - `fly(...)` -> `Flight`: one flight, the fields of `rpas fly --json` and
+//!   its trajectory as a pyarrow `Table` ([`mission_mc::flight`]).
+//! - `sweep(...)`, `read_sweep(dir)`, `envelope(dir, bins)`: the real sweep
+//!   driver (the GIL released, Ctrl-C stops cleanly and leaves a resumable
+//!   directory), its rows and its histogram cells with Wilson bounds as
+//!   pyarrow `Table`s ([`mission_mc::sweep`], [`mission_mc::envelope`]).
+//!
+//! Simulator settings are keyword arguments with the `rpas` flags' names
+//! (`autonomy="remote-autopilot"`, `lost_link="hold-last"`,
+//! `integrator="rk4"`, ...), parsed by [`mission_mc::options::SimOptions`].
+//! Bad input raises `ValueError` naming the argument and its range; nothing
+//! panics across the boundary. Tested from Python (`tests/`).
+
+#![deny(missing_docs)]
+#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
+
+mod convert;
+mod flight;
+mod mission;
+mod rcp;
+mod sweep;
+
+use pyo3::prelude::*;
+
+/// The Rust extension of the `rpas_c2` package.
+#[pymodule]
+fn _rpas_c2(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_function(wrap_pyfunction!(rcp::rcp, m)?)?;
+    m.add_function(wrap_pyfunction!(mission::missions, m)?)?;
+    m.add_class::<mission::Mission>()?;
+    m.add_class::<flight::Flight>()?;
+    m.add_function(wrap_pyfunction!(flight::fly, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::read_sweep, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::envelope, m)?)?;
+    m.add_function(wrap_pyfunction!(sweep::option_names, m)?)?;
+    Ok(())
+}
