@@ -2,9 +2,14 @@
 //! Appendix A, functions TGEAR, PDOT, RTAU and THRUST).
 //!
 //! The engine state is the power level `P3` in percent: 0..50 spans idle to
-//! military power, 50..100 military to maximum afterburner.
+//! military power, 50..100 military to maximum afterburner. In steady state
+//! the power level equals the commanded power, so `P3` is what NASA's
+//! `F16_prop.dml` calls the power lever angle (0..100, 50 = MIL).
+//!
+//! [`thrust`] reads the AeroBench transcription of the thrust tables,
+//! [`thrust_with`] the [`TableSet`] given.
 
-use crate::aero::tables::{THRUST_IDLE, THRUST_MAX, THRUST_MIL};
+use crate::aero::TableSet;
 
 /// Commanded power, percent, for a throttle setting in 0..1 (TGEAR): two
 /// linear segments meeting at throttle 0.77, military power (50 %).
@@ -48,12 +53,20 @@ pub fn power_rate(power: f64, commanded: f64) -> f64 {
 }
 
 /// Engine thrust, lbf, at power level `power` percent, altitude `alt_ft` and
-/// Mach number `mach` (THRUST): bilinear in altitude (0..50,000 ft, 10,000 ft
-/// steps) and Mach (0..1, 0.2 steps), extrapolated outside, then linear in
-/// power between idle and military (0..50 %) or military and maximum
-/// (50..100 %). Negative altitudes use 0.01 ft, as the benchmark does.
+/// Mach number `mach` (THRUST), from the AeroBench thrust tables: bilinear in
+/// altitude (0..50,000 ft, 10,000 ft steps) and Mach (0..1, 0.2 steps),
+/// extrapolated outside, then linear in power between idle and military
+/// (0..50 %) or military and maximum (50..100 %). Negative altitudes use
+/// 0.01 ft, as the benchmark does.
 #[inline(always)]
 pub fn thrust(power: f64, alt_ft: f64, mach: f64) -> f64 {
+    thrust_with(TableSet::AeroBench, power, alt_ft, mach)
+}
+
+/// [`thrust`] from the thrust tables of `tables`.
+#[inline(always)]
+pub fn thrust_with(tables: TableSet, power: f64, alt_ft: f64, mach: f64) -> f64 {
+    let data = tables.data();
     let alt_ft = if alt_ft < 0.0 { 0.01 } else { alt_ft };
     let h = 0.0001 * alt_ft;
     // Saturating casts (NaN -> 0), truncating towards zero as `trunc` would
@@ -74,12 +87,12 @@ pub fn thrust(power: f64, alt_ft: f64, mach: f64) -> f64 {
         let t = table[m + 1][i] * cdh + table[m + 1][i + 1] * dh;
         s + (t - s) * dm
     };
-    let military = lookup(&THRUST_MIL);
+    let military = lookup(data.thrust_mil);
     if power < 50.0 {
-        let idle = lookup(&THRUST_IDLE);
+        let idle = lookup(data.thrust_idle);
         idle + (military - idle) * power * 0.02
     } else {
-        let maximum = lookup(&THRUST_MAX);
+        let maximum = lookup(data.thrust_max);
         military + (maximum - military) * (power - 50.0) * 0.02
     }
 }
@@ -87,6 +100,7 @@ pub fn thrust(power: f64, alt_ft: f64, mach: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aero::tables::{THRUST_IDLE, THRUST_MAX, THRUST_MIL};
     use approx::assert_relative_eq;
 
     #[test]

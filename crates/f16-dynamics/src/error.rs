@@ -26,8 +26,11 @@ pub enum ParameterError {
         /// The upper bound given.
         upper: f64,
     },
-    /// An aerodynamic model name other than `stevens` or `morelli`.
-    #[error("unknown aerodynamic model {name:?}: expected \"stevens\" or \"morelli\"")]
+    /// An aerodynamic model name other than `stevens`, `stevens-nasa` or
+    /// `morelli`.
+    #[error(
+        "unknown aerodynamic model {name:?}: expected \"stevens\", \"stevens-nasa\" or \"morelli\""
+    )]
     UnknownAeroModel {
         /// The name given.
         name: String,

@@ -1,8 +1,10 @@
 //! The 13-state nonlinear F-16 (Stevens & Lewis, Appendix A, subroutine F).
 
-use crate::aero::{self, AeroModel, CHORD_FT, SPAN_FT, WING_AREA_FT2, XCG_REF, morelli, stevens};
+use crate::aero::{
+    self, AeroInputs, AeroModel, CHORD_FT, SPAN_FT, WING_AREA_FT2, XCG_REF, morelli, stevens,
+};
 use crate::atmosphere::air_data;
-use crate::engine::{commanded_power, power_rate, thrust};
+use crate::engine::{commanded_power, power_rate, thrust_with};
 use crate::error::ParameterError;
 use crate::state::{ControlVector, NUM_STATES, StateTrig, StateVector, idx};
 
@@ -180,46 +182,58 @@ impl F16 {
         self.eval(x, u, trig)
     }
 
-    /// The body of [`F16::derivatives`].
-    ///
-    /// Left in one piece on purpose (about 150 lines): it is the flat
-    /// arithmetic of Stevens & Lewis's equations (air data, engine,
-    /// aerodynamic build-up, force, moment and kinematic equations) read
-    /// top to bottom against the book; splitting it would scatter one
-    /// derivation over helpers and cost inlining on the hottest path.
+    /// Engine thrust, lbf, at power level `power` percent, altitude `alt_ft`
+    /// and Mach number `mach`, from the thrust tables of the model's
+    /// [`AeroModel::table_set`] (see [`crate::engine::thrust_with`]).
     #[inline(always)]
-    fn eval(&self, x: &StateVector, u: &ControlVector, trig: &StateTrig) -> Derivatives {
+    pub fn thrust_lbf(&self, power: f64, alt_ft: f64, mach: f64) -> f64 {
+        thrust_with(self.settings.aero.table_set(), power, alt_ft, mach)
+    }
+
+    /// Total body-axis force and moment coefficients at `inputs`: the static
+    /// and control terms of the aerodynamic model, the rate (damping) terms,
+    /// and the transfer of the moments from the data's reference position
+    /// [`XCG_REF`] to the centre of gravity `xcg` (none at the default
+    /// `xcg`). These are the coefficients [`F16::derivatives`] flies.
+    ///
+    /// With the Stevens tables the rate terms are the damping table's:
+    /// `C_X += (cbar q / 2V) CXq`, `C_Y += (b / 2V)(CYr r + CYp p)`,
+    /// `C_Z += (cbar q / 2V) CZq`, `C_l += (b / 2V)(Clr r + Clp p)`,
+    /// `C_m += (cbar q / 2V) Cmq`, `C_n += (b / 2V)(Cnr r + Cnp p)`.
+    #[inline(always)]
+    pub fn aero_coefficients(&self, inputs: &AeroInputs) -> aero::Coefficients {
+        let AeroInputs {
+            vt_ftps: vt,
+            alpha_deg,
+            beta_deg,
+            p_radps: p,
+            q_radps: q,
+            r_radps: r,
+            elevator_deg,
+            aileron_deg,
+            rudder_deg,
+        } = *inputs;
         let xcg = self.settings.xcg;
-        let vt = x[idx::VT];
-        let alpha_deg = x[idx::ALPHA] * RTOD;
-        let beta_deg = x[idx::BETA] * RTOD;
-        let (p, q, r) = (x[idx::P], x[idx::Q], x[idx::R]);
-        let alt = x[idx::ALT];
-        let power = x[idx::POWER];
-        let [throttle, elevator_deg, aileron_deg, rudder_deg] = *u;
-
-        // `0.5 / vt` (the same expression in the Morelli polynomials, so
-        // computed once) and `1 / vt = 2 (0.5 / vt)` exactly.
-        let half_over_vt = 0.5 / vt;
-        let recip_vt = 2.0 * half_over_vt;
-
-        // Air data and engine.
-        let ad = air_data(vt, alt);
-        let power_dot = power_rate(power, commanded_power(throttle));
-        let thrust_lbf = thrust(power, alt, ad.mach);
-
-        // Static and control coefficients.
-        let c = match self.settings.aero {
-            AeroModel::Stevens => {
-                stevens::coefficients(alpha_deg, beta_deg, elevator_deg, aileron_deg, rudder_deg)
-            }
+        let tables = self.settings.aero.table_set();
+        let (c, add_table_damping) = match self.settings.aero {
+            AeroModel::Stevens | AeroModel::StevensNasa => (
+                stevens::coefficients_with(
+                    tables,
+                    alpha_deg,
+                    beta_deg,
+                    elevator_deg,
+                    aileron_deg,
+                    rudder_deg,
+                ),
+                true,
+            ),
             AeroModel::Morelli => {
                 // The benchmark hands the polynomials `deg * pi / 180`, with
                 // the angles first scaled by RTOD: keep that rounding (a
                 // factor `pi / 180` would change the last bits for no
                 // measurable gain).
                 let to_rad = |deg: f64| deg * std::f64::consts::PI / 180.0;
-                morelli::coefficients(&morelli::MorelliInputs {
+                let c = morelli::coefficients(&morelli::MorelliInputs {
                     alpha_rad: to_rad(alpha_deg),
                     beta_rad: to_rad(beta_deg),
                     elevator_rad: to_rad(elevator_deg),
@@ -230,15 +244,13 @@ impl F16 {
                     r_radps: r,
                     vt_ftps: vt,
                     xcg,
-                })
+                });
+                (c, self.settings.morelli_table_damping)
             }
         };
-
-        // Damping terms and centre-of-gravity transfer.
-        let add_table_damping = match self.settings.aero {
-            AeroModel::Stevens => true,
-            AeroModel::Morelli => self.settings.morelli_table_damping,
-        };
+        if !add_table_damping {
+            return c;
+        }
         let aero::Coefficients {
             mut cx,
             mut cy,
@@ -247,18 +259,75 @@ impl F16 {
             mut cm,
             mut cn,
         } = c;
-        if add_table_damping {
-            let d = stevens::damping(alpha_deg);
-            let b2v = SPAN_FT * half_over_vt;
-            let cq = CHORD_FT * q * half_over_vt;
-            let dxcg = XCG_REF - xcg;
-            cx += cq * d[0];
-            cy += b2v * (d[1] * r + d[2] * p);
-            cz += cq * d[3];
-            cl += b2v * (d[4] * r + d[5] * p);
-            cm = cm + cq * d[6] + cz * dxcg;
-            cn = cn + b2v * (d[7] * r + d[8] * p) - cy * dxcg * (CHORD_FT / SPAN_FT);
+        let d = stevens::damping_with(tables, alpha_deg);
+        let half_over_vt = 0.5 / vt;
+        let b2v = SPAN_FT * half_over_vt;
+        let cq = CHORD_FT * q * half_over_vt;
+        let dxcg = XCG_REF - xcg;
+        cx += cq * d[0];
+        cy += b2v * (d[1] * r + d[2] * p);
+        cz += cq * d[3];
+        cl += b2v * (d[4] * r + d[5] * p);
+        cm = cm + cq * d[6] + cz * dxcg;
+        cn = cn + b2v * (d[7] * r + d[8] * p) - cy * dxcg * (CHORD_FT / SPAN_FT);
+        aero::Coefficients {
+            cx,
+            cy,
+            cz,
+            cl,
+            cm,
+            cn,
         }
+    }
+
+    /// The body of [`F16::derivatives`].
+    ///
+    /// Left in one piece apart from the aerodynamic build-up
+    /// ([`F16::aero_coefficients`]): it is the flat arithmetic of Stevens &
+    /// Lewis's equations (air data, engine, force, moment and kinematic
+    /// equations) read top to bottom against the book; splitting it further
+    /// would scatter one derivation over helpers and cost inlining on the
+    /// hottest path.
+    #[inline(always)]
+    fn eval(&self, x: &StateVector, u: &ControlVector, trig: &StateTrig) -> Derivatives {
+        let vt = x[idx::VT];
+        let alpha_deg = x[idx::ALPHA] * RTOD;
+        let beta_deg = x[idx::BETA] * RTOD;
+        let (p, q, r) = (x[idx::P], x[idx::Q], x[idx::R]);
+        let alt = x[idx::ALT];
+        let power = x[idx::POWER];
+        let [throttle, elevator_deg, aileron_deg, rudder_deg] = *u;
+
+        // `1 / vt` as `2 (0.5 / vt)`: `0.5 / vt` is also the damping terms'
+        // factor, one division once inlined.
+        let half_over_vt = 0.5 / vt;
+        let recip_vt = 2.0 * half_over_vt;
+
+        // Air data and engine.
+        let ad = air_data(vt, alt);
+        let power_dot = power_rate(power, commanded_power(throttle));
+        let thrust_lbf = self.thrust_lbf(power, alt, ad.mach);
+
+        // Aerodynamic coefficients, rate terms and centre-of-gravity
+        // transfer included.
+        let aero::Coefficients {
+            cx,
+            cy,
+            cz,
+            cl,
+            cm,
+            cn,
+        } = self.aero_coefficients(&AeroInputs {
+            vt_ftps: vt,
+            alpha_deg,
+            beta_deg,
+            p_radps: p,
+            q_radps: q,
+            r_radps: r,
+            elevator_deg,
+            aileron_deg,
+            rudder_deg,
+        });
 
         // Body-axis velocity.
         let StateTrig {

@@ -5,8 +5,13 @@
 //! book's convention): alpha -10..45 deg in 5 deg steps, elevator -24..24 deg
 //! in 12 deg steps, |beta| 0..30 deg in 5 deg steps (rolling and yawing
 //! moment), beta -30..30 deg in 10 deg steps (control derivatives).
+//!
+//! [`coefficients`] and [`damping`] read the AeroBench transcription of the
+//! tables; [`coefficients_with`] and [`damping_with`] take the
+//! [`TableSet`] to read.
 
-use super::tables::{CL, CM, CN, CX, CZ, DAMP, DLDA, DLDR, DNDA, DNDR};
+use super::TableSet;
+use super::tables::StevensData;
 
 /// A point on a uniformly spaced breakpoint axis: the two bracketing table
 /// indices and the distance from the first, in breakpoint units.
@@ -118,13 +123,54 @@ pub struct Coefficients {
     pub cn: f64,
 }
 
-/// Static and control coefficients of the Stevens & Lewis tables.
+/// Static and control coefficients of the Stevens & Lewis tables, as
+/// AeroBench transcribes them ([`TableSet::AeroBench`]).
 ///
 /// Angles in degrees, as in the book: `alpha_deg`, `beta_deg` and the three
 /// surface deflections. The aileron and rudder enter as `aileron_deg / 20`
 /// and `rudder_deg / 30`.
 #[inline(always)]
 pub fn coefficients(
+    alpha_deg: f64,
+    beta_deg: f64,
+    elevator_deg: f64,
+    aileron_deg: f64,
+    rudder_deg: f64,
+) -> Coefficients {
+    coefficients_of(
+        TableSet::AeroBench.data(),
+        alpha_deg,
+        beta_deg,
+        elevator_deg,
+        aileron_deg,
+        rudder_deg,
+    )
+}
+
+/// [`coefficients`] from the table set `tables`.
+#[inline(always)]
+pub fn coefficients_with(
+    tables: TableSet,
+    alpha_deg: f64,
+    beta_deg: f64,
+    elevator_deg: f64,
+    aileron_deg: f64,
+    rudder_deg: f64,
+) -> Coefficients {
+    coefficients_of(
+        tables.data(),
+        alpha_deg,
+        beta_deg,
+        elevator_deg,
+        aileron_deg,
+        rudder_deg,
+    )
+}
+
+/// The body of [`coefficients_with`], on the data itself.
+#[inline(always)]
+fn coefficients_of(
+    t: &StevensData,
     alpha_deg: f64,
     beta_deg: f64,
     elevator_deg: f64,
@@ -139,19 +185,20 @@ pub fn coefficients(
     let dail = aileron_deg / 20.0;
     let drdr = rudder_deg / 30.0;
 
-    let cx = interp2(&CX, a, el);
+    let cx = interp2(t.cx, a, el);
     // Stevens & Lewis, function CY.
     let cy = -0.02 * beta_deg + 0.021 * dail + 0.086 * drdr;
-    // Stevens & Lewis, function CZ (57.3 deg/rad as in the book).
-    let beta_ratio = beta_deg / 57.3;
-    let cz = interp1(&CZ, a) * (1.0 - beta_ratio * beta_ratio) - 0.19 * (elevator_deg / 25.0);
-    let cl = interp2(&CL, a, abs_b) * sign_beta
-        + interp2(&DLDA, a, b) * dail
-        + interp2(&DLDR, a, b) * drdr;
-    let cm = interp2(&CM, a, el);
-    let cn = interp2(&CN, a, abs_b) * sign_beta
-        + interp2(&DNDA, a, b) * dail
-        + interp2(&DNDR, a, b) * drdr;
+    // Stevens & Lewis, function CZ (57.3 deg/rad in the book and AeroBench,
+    // 180 / 3.14159265 in NASA's file).
+    let beta_ratio = beta_deg / t.cz_beta_deg_per_rad;
+    let cz = interp1(t.cz, a) * (1.0 - beta_ratio * beta_ratio) - 0.19 * (elevator_deg / 25.0);
+    let cl = interp2(t.cl, a, abs_b) * sign_beta
+        + interp2(t.dlda, a, b) * dail
+        + interp2(t.dldr, a, b) * drdr;
+    let cm = interp2(t.cm, a, el);
+    let cn = interp2(t.cn, a, abs_b) * sign_beta
+        + interp2(t.dnda, a, b) * dail
+        + interp2(t.dndr, a, b) * drdr;
     Coefficients {
         cx,
         cy,
@@ -162,14 +209,21 @@ pub fn coefficients(
     }
 }
 
-/// Damping derivatives at `alpha_deg` from the Stevens & Lewis damping table,
-/// in the order `[CXq, CYr, CYp, CZq, Clr, Clp, Cmq, Cnr, Cnp]` (per radian of
-/// the non-dimensional rates `q cbar / 2V`, `p b / 2V`, `r b / 2V`).
+/// Damping derivatives at `alpha_deg` from the Stevens & Lewis damping table
+/// as AeroBench transcribes it, in the order `[CXq, CYr, CYp, CZq, Clr, Clp,
+/// Cmq, Cnr, Cnp]` (per radian of the non-dimensional rates `q cbar / 2V`,
+/// `p b / 2V`, `r b / 2V`).
 #[inline(always)]
 pub fn damping(alpha_deg: f64) -> [f64; 9] {
+    damping_with(TableSet::AeroBench, alpha_deg)
+}
+
+/// [`damping`] from the table set `tables`.
+#[inline(always)]
+pub fn damping_with(tables: TableSet, alpha_deg: f64) -> [f64; 9] {
     let a = Cell::alpha(alpha_deg);
     let mut d = [0.0; 9];
-    for (value, row) in d.iter_mut().zip(DAMP.iter()) {
+    for (value, row) in d.iter_mut().zip(tables.data().damp.iter()) {
         *value = interp1(row, a);
     }
     d
@@ -178,6 +232,7 @@ pub fn damping(alpha_deg: f64) -> [f64; 9] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aero::tables::{CL, CM, CN, CX, DAMP, DLDA};
     use approx::assert_relative_eq;
 
     #[test]

@@ -5,7 +5,61 @@
 //! F-16 model's Fortran data statements, which also appear in the AeroBench
 //! benchmark). Breakpoints are uniformly spaced; the axes are given next to
 //! each table. Values are dimensionless coefficients except the thrust
-//! tables (lbf).
+//! tables (lbf). This is the default table set, [`crate::aero::TableSet::AeroBench`];
+//! `nasa_tables.rs` holds NASA's transcription of the same data.
+
+/// One transcription of the Stevens & Lewis data: every table the Stevens
+/// look-up model and the engine read, and the one constant that differs
+/// between the transcriptions.
+pub(crate) struct StevensData {
+    /// [`CX`].
+    pub(crate) cx: &'static [[f64; 12]; 5],
+    /// [`CZ`].
+    pub(crate) cz: &'static [f64; 12],
+    /// [`CM`].
+    pub(crate) cm: &'static [[f64; 12]; 5],
+    /// [`CL`].
+    pub(crate) cl: &'static [[f64; 12]; 7],
+    /// [`CN`].
+    pub(crate) cn: &'static [[f64; 12]; 7],
+    /// [`DLDA`].
+    pub(crate) dlda: &'static [[f64; 12]; 7],
+    /// [`DLDR`].
+    pub(crate) dldr: &'static [[f64; 12]; 7],
+    /// [`DNDA`].
+    pub(crate) dnda: &'static [[f64; 12]; 7],
+    /// [`DNDR`].
+    pub(crate) dndr: &'static [[f64; 12]; 7],
+    /// [`DAMP`].
+    pub(crate) damp: &'static [[f64; 12]; 9],
+    /// Degrees per radian in `C_Z`'s sideslip factor `1 - (beta_deg / k)^2`.
+    pub(crate) cz_beta_deg_per_rad: f64,
+    /// [`THRUST_IDLE`].
+    pub(crate) thrust_idle: &'static [[f64; 6]; 6],
+    /// [`THRUST_MIL`].
+    pub(crate) thrust_mil: &'static [[f64; 6]; 6],
+    /// [`THRUST_MAX`].
+    pub(crate) thrust_max: &'static [[f64; 6]; 6],
+}
+
+/// The AeroBench table set (the default).
+pub(crate) static AEROBENCH: StevensData = StevensData {
+    cx: &CX,
+    cz: &CZ,
+    cm: &CM,
+    cl: &CL,
+    cn: &CN,
+    dlda: &DLDA,
+    dldr: &DLDR,
+    dnda: &DNDA,
+    dndr: &DNDR,
+    damp: &DAMP,
+    // Stevens & Lewis, function CZ: `(1 - (BETA / 57.3)**2)`.
+    cz_beta_deg_per_rad: 57.3,
+    thrust_idle: &THRUST_IDLE,
+    thrust_mil: &THRUST_MIL,
+    thrust_max: &THRUST_MAX,
+};
 
 /// `CX(alpha, el)`: axial force coefficient. Rows: elevator -24, -12, 0, 12, 24 deg;
 /// columns: alpha -10, -5, ..., 45 deg. Stevens & Lewis, *Aircraft Control and
