@@ -2,7 +2,7 @@
 //! the eigenvalues of the linear model there.
 //!
 //! ```text
-//! cargo run --example f16_trim -- [VT_FTPS] [ALT_FT] [stevens|morelli]
+//! cargo run --example f16_trim -- [VT_FTPS] [ALT_FT] [stevens|stevens-nasa|morelli]
 //! ```
 //! Defaults: 502 ft/s, 1000 ft, Stevens tables (the benchmark's design point).
 

@@ -106,3 +106,14 @@ fn bad_names_and_missing_keys_are_errors() {
         Err(MissionError::UnknownPreset(_))
     ));
 }
+
+#[test]
+fn every_aero_model_name_is_accepted() {
+    use f16_dynamics::AeroModel;
+    for model in AeroModel::ALL {
+        let text = GOOD.replace("aero = \"morelli\"", &format!("aero = \"{model}\""));
+        assert_eq!(Mission::from_toml(&text).unwrap().aero, model, "{model}");
+    }
+    let e = err(&GOOD.replace("aero = \"morelli\"", "aero = \"stevens-aerobench\""));
+    assert!(e.contains("morelli, stevens, stevens-nasa"), "{e}");
+}

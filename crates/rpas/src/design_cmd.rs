@@ -9,7 +9,7 @@ use serde_json::json;
 
 fn parse_aero(s: &str) -> std::result::Result<AeroModel, String> {
     s.parse::<AeroModel>()
-        .map_err(|_| format!("expected `stevens` or `morelli`, got `{s}`"))
+        .map_err(|_| format!("expected `stevens`, `stevens-nasa` or `morelli`, got `{s}`"))
 }
 
 fn parse_finite(s: &str) -> std::result::Result<f64, String> {
@@ -48,7 +48,9 @@ pub(crate) struct PointArgs {
     /// Altitude, ft.
     #[arg(long, value_name = "FT", default_value_t = 1000.0, value_parser = parse_finite, allow_hyphen_values = true)]
     pub(crate) alt: f64,
-    /// Aerodynamic model: stevens (tables) or morelli (polynomials).
+    /// Aerodynamic model: stevens (tables, AeroBench's transcription),
+    /// stevens-nasa (the tables as NASA's NESC check cases publish them) or
+    /// morelli (polynomials).
     #[arg(long, value_name = "MODEL", default_value = "stevens", value_parser = parse_aero)]
     pub(crate) aero: AeroModel,
     /// Print one JSON object instead of text.
@@ -106,6 +108,7 @@ pub(crate) fn run_trim(args: &TrimArgs) -> Result<()> {
     if p.json {
         let v = json!({
             "aero": p.aero.to_string(),
+            "aero_data": p.aero.description(),
             "vt_ft_s": s.vt_ftps,
             "altitude_ft": s.alt_ft,
             "alpha_rad": s.alpha_rad,
@@ -130,6 +133,7 @@ pub(crate) fn run_trim(args: &TrimArgs) -> Result<()> {
             "Trim of the F-16 ({} aerodynamics) at {} ft/s, {} ft, {:?}",
             p.aero, p.vt, p.alt, condition
         );
+        println!("  data        {}", p.aero.description());
         println!(
             "  alpha       {:>16.10} rad ({:.6} deg)",
             s.alpha_rad,
@@ -221,6 +225,7 @@ pub(crate) fn run_lqr(args: &LqrArgs) -> Result<()> {
     if p.json {
         let v = json!({
             "aero": p.aero.to_string(),
+            "aero_data": p.aero.description(),
             "vt_ft_s": p.vt,
             "altitude_ft": p.alt,
             "k_long": [d.gains.k_long],
@@ -247,6 +252,7 @@ pub(crate) fn run_lqr(args: &LqrArgs) -> Result<()> {
             "LQR inner loop designed at {} ft/s, {} ft ({} aerodynamics)",
             p.vt, p.alt, p.aero
         );
+        println!("  data: {}", p.aero.description());
         println!("  K_long (elevator deg per alpha rad, q rad/s, int_e_Nz g s):");
         println!("    {:?}", d.gains.k_long);
         println!("  K_lat (aileron, rudder deg per beta, p, r, int_e_ps, int_e_Nyr):");

@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{assert_bad, json};
+use common::{assert_bad, json, rpas};
 
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
@@ -72,4 +72,35 @@ fn bad_design_flags_exit_2_and_name_the_flag() {
     assert_bad(&["trim", "--aero", "boeing"], "--aero");
     assert_bad(&["trim", "--vt", "nan"], "--vt");
     assert_bad(&["trim", "--vt", "-5"], "vt_ftps");
+}
+
+#[test]
+fn trim_and_lqr_name_the_table_set() {
+    let aerobench = json(&["trim", "--json"]);
+    let nasa = json(&["trim", "--aero", "stevens-nasa", "--json"]);
+    assert_eq!(aerobench["aero"], "stevens");
+    assert_eq!(nasa["aero"], "stevens-nasa");
+    let data = |v: &serde_json::Value| v["aero_data"].as_str().unwrap_or_default().to_owned();
+    assert!(data(&aerobench).contains("AeroBench"), "{aerobench}");
+    assert!(data(&nasa).contains("NASA"), "{nasa}");
+    // The tables differ, so does the trim (NASA's C_Z at alpha 0..5 deg).
+    let alpha = |v: &serde_json::Value| v["alpha_rad"].as_f64().unwrap();
+    assert!(rel(alpha(&nasa), alpha(&aerobench)) > 1e-4);
+    assert!(nasa["residual"].as_f64().unwrap() < 1e-10);
+
+    let lqr = json(&["lqr", "--aero", "stevens-nasa", "--json"]);
+    assert!(data(&lqr).contains("NASA"), "{lqr}");
+    for args in [
+        &["trim", "--aero", "stevens-nasa"][..],
+        &["lqr", "--aero", "stevens-nasa"],
+    ] {
+        let out = rpas(args);
+        assert!(out.status.success(), "{args:?}");
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            text.contains("stevens-nasa") && text.contains("NASA NESC"),
+            "{text}"
+        );
+    }
+    assert_bad(&["lqr", "--aero", "nasa"], "stevens-nasa");
 }

@@ -310,10 +310,11 @@ fn aero_model(name: Option<&str>) -> Result<AeroModel, MissionError> {
     match name {
         None | Some("morelli") => Ok(AeroModel::Morelli),
         Some("stevens") => Ok(AeroModel::Stevens),
+        Some("stevens-nasa") => Ok(AeroModel::StevensNasa),
         Some(s) => Err(MissionError::UnknownName {
             key: "aero",
             value: s.to_owned(),
-            allowed: "morelli, stevens",
+            allowed: "morelli, stevens, stevens-nasa",
         }),
     }
 }

@@ -7,7 +7,7 @@
 //! description = "two waypoints"
 //! time_limit_s = 150.0          # required
 //! capture_range_ft = 250.0      # default 250
-//! aero = "morelli"              # "morelli" (default) or "stevens"
+//! aero = "morelli"              # "morelli" (default), "stevens" or "stevens-nasa"
 //! gains = "aerobench"           # "aerobench" (default) or "aerobench-matlab"
 //! autonomy = "remote-pilot"     # default configuration of the mission
 //! lost_link = "zero-commands"
