@@ -97,7 +97,10 @@ fn flight_error(e: FlightError) -> PyErr {
 ///
 /// Raises `ValueError` naming the argument and its range.
 #[pyfunction]
-#[pyo3(signature = (mission, availability = 1.0, latency_s = 0.0, seed = 0, sample = 0, *, uplink_latency_s = None, downlink_latency_s = None, trajectory_rate_hz = Some(30.0), compat = None, **settings))]
+#[pyo3(
+    signature = (mission, availability = 1.0, latency_s = 0.0, seed = 0, sample = 0, *, uplink_latency_s = None, downlink_latency_s = None, trajectory_rate_hz = Some(30.0), compat = None, **settings),
+    text_signature = "(mission, availability=1.0, latency_s=0.0, seed=0, sample=0, *, uplink_latency_s=None, downlink_latency_s=None, trajectory_rate_hz=30.0, compat=None, **settings)"
+)]
 #[allow(
     clippy::too_many_arguments,
     reason = "a Python function's keyword arguments"

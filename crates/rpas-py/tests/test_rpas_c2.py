@@ -206,6 +206,11 @@ def test_bad_input_raises_value_error_naming_the_argument(call, needle):
 
 def test_help_and_stubs_are_useful():
     assert "availability" in rpas_c2.fly.__doc__
+    import inspect
+
+    sig = inspect.signature(rpas_c2.fly)
+    assert sig.parameters["trajectory_rate_hz"].default == 30.0
+    assert sig.parameters["availability"].default == 1.0
     assert "KeyboardInterrupt" in rpas_c2.sweep.__doc__
     stubs = Path(rpas_c2.__file__).with_name("__init__.pyi")
     assert stubs.exists() and "def fly(" in stubs.read_text()
