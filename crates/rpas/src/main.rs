@@ -8,15 +8,20 @@
 //!   missions`: list the mission presets.
 //! - `rpas trim`, `rpas lqr`: trim of the F-16 and the LQR inner-loop
 //!   design.
+//! - `rpas sweep`, `rpas merge`, `rpas status`, `rpas compare`: Monte Carlo
+//!   sweeps (sharded by `K/M` or a Slurm job array), their shards merged,
+//!   their progress, and two sweeps compared row for row.
 //!
 //! Bad flags (unknown, malformed or out of range) print a message naming the
 //! flag and the allowed range and exit with code 2; a failure of the file
-//! system (a file that cannot be read or written) exits with code 1.
+//! system (a file that cannot be read or written) exits with code 1;
+//! `rpas compare` exits with code 3 when the sweeps' rows differ.
 
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod compare_cmd;
 mod design_cmd;
 mod envelope_cmd;
 mod fly_cmd;
@@ -28,6 +33,7 @@ mod missions_cmd;
 mod rcp_cmd;
 mod report_cmd;
 mod sim_args;
+mod status_cmd;
 mod sweep_cmd;
 
 /// How the C2 link's latency and loss change the chance that a remotely
@@ -60,6 +66,12 @@ enum Command {
     Sweep(sweep_cmd::SweepArgs),
     /// Combine the shards of a sweep (`rpas sweep --shard K/M`) into one.
     Merge(merge_cmd::MergeArgs),
+    /// Progress of a sweep or of its shard directories: samples done, rate,
+    /// ETA per shard, and the shards still incomplete.
+    Status(status_cmd::StatusArgs),
+    /// Compare two complete sweeps row for row, bit for bit (exit code 3
+    /// when they differ).
+    Compare(compare_cmd::CompareArgs),
     /// Envelopes of a sweep: success and completion-time histograms with
     /// Wilson intervals, communicability, maximum tolerable latency; CSV,
     /// JSON and figures.
@@ -80,6 +92,8 @@ fn main() -> ExitCode {
         Command::Margins(args) => margins_cmd::run(&args),
         Command::Sweep(args) => sweep_cmd::run_cmd(&args),
         Command::Merge(args) => merge_cmd::run(&args),
+        Command::Status(args) => status_cmd::run(&args),
+        Command::Compare(args) => compare_cmd::run(&args),
         Command::Envelope(args) => envelope_cmd::run(&args),
         Command::Report(args) => report_cmd::run(&args),
     };
@@ -94,8 +108,12 @@ fn main() -> ExitCode {
 
 /// 1 for a failure of the file system (a file that cannot be read or
 /// written, a full disk), 2 for bad input (a flag, a value out of range, a
-/// malformed mission file or sweep).
+/// malformed mission file or sweep), 3 for sweeps whose rows differ
+/// (`rpas compare`).
 fn exit_code(e: &anyhow::Error) -> ExitCode {
+    if e.downcast_ref::<compare_cmd::RowsDiffer>().is_some() {
+        return ExitCode::from(3);
+    }
     let io = e
         .chain()
         .any(|cause| cause.downcast_ref::<std::io::Error>().is_some());

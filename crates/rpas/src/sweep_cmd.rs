@@ -153,22 +153,50 @@ pub(crate) struct SweepArgs {
     #[arg(long)]
     pub(crate) out: PathBuf,
 
-    /// Continue an interrupted sweep in --out: keep its chunks, run the rest.
+    /// Continue an interrupted sweep in --out: keep its chunks, run the rest
+    /// (an empty --out starts the sweep).
     #[arg(long)]
     pub(crate) resume: bool,
 
-    /// Run only shard K of M (1-based), for job arrays; combine with
-    /// `rpas merge`.
-    #[arg(long, value_name = "K/M", value_parser = parse_shard)]
-    pub(crate) shard: Option<Shard>,
+    /// Run only shard K of M (1-based), or `slurm`: the shard of this Slurm
+    /// job-array task (SLURM_ARRAY_TASK_ID - SLURM_ARRAY_TASK_MIN of
+    /// SLURM_ARRAY_TASK_COUNT), which implies --resume so that a requeued
+    /// task continues its shard. Combine the shards with `rpas merge`.
+    #[arg(long, value_name = "K/M|slurm", value_parser = parse_shard)]
+    pub(crate) shard: Option<ShardArg>,
 
     /// No progress bar or summary.
     #[arg(long)]
     pub(crate) quiet: bool,
 }
 
-fn parse_shard(s: &str) -> std::result::Result<Shard, String> {
-    Shard::parse(s).map_err(|e| e.to_string())
+/// Where `rpas sweep` takes its shard from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum ShardArg {
+    /// `--shard K/M`.
+    Fixed(Shard),
+    /// `--shard slurm`: the variables of a Slurm job-array task.
+    Slurm,
+}
+
+impl ShardArg {
+    /// The shard: as given, or read from the Slurm variables (an error
+    /// naming the variable outside a contiguous job array).
+    fn resolve(self) -> Result<Shard> {
+        Ok(match self {
+            Self::Fixed(shard) => shard,
+            Self::Slurm => Shard::from_slurm_env(|name| std::env::var(name).ok())?,
+        })
+    }
+}
+
+fn parse_shard(s: &str) -> std::result::Result<ShardArg, String> {
+    if s.trim().eq_ignore_ascii_case("slurm") {
+        return Ok(ShardArg::Slurm);
+    }
+    Shard::parse(s)
+        .map(ShardArg::Fixed)
+        .map_err(|e| format!("{e} (or slurm)"))
 }
 
 /// An indicatif progress bar with rate and ETA, hidden when stderr is not a
@@ -241,12 +269,25 @@ fn run<F: RunnerFactory>(
 }
 
 /// `rpas sweep`.
+///
+/// Under `--shard slurm` the sweep resumes whatever of its shard `--out`
+/// already holds (a requeued or restarted task), and still refuses a
+/// directory holding another sweep or shard, naming the field that differs.
 pub(crate) fn run_cmd(args: &SweepArgs) -> Result<()> {
-    let settings = args
-        .design
-        .settings(args.samples, args.shard.unwrap_or_default())?;
+    let shard_arg = args.shard.unwrap_or(ShardArg::Fixed(Shard::default()));
+    let shard = shard_arg.resolve()?;
+    let from_slurm = shard_arg == ShardArg::Slurm;
+    let settings = args.design.settings(args.samples, shard)?;
+    if from_slurm && !args.quiet {
+        eprintln!(
+            "shard {shard} from the Slurm job array (SLURM_ARRAY_TASK_ID = {}); resuming {} if it holds this shard",
+            std::env::var("SLURM_ARRAY_TASK_ID").unwrap_or_default(),
+            args.out.display()
+        );
+    }
     let bar = Bar::new(args.quiet, "sweep");
-    let outcome = sweep_into(&args.design, &settings, &args.out, args.resume, &bar)?;
+    let resume = args.resume || from_slurm;
+    let outcome = sweep_into(&args.design, &settings, &args.out, resume, &bar)?;
     if !args.quiet {
         #[allow(clippy::cast_precision_loss)]
         let rate = if outcome.elapsed_s > 0.0 {
@@ -255,7 +296,7 @@ pub(crate) fn run_cmd(args: &SweepArgs) -> Result<()> {
             0.0
         };
         eprintln!(
-            "sweep {}: {} samples run in {:.1} s ({rate:.0} samples/s), {} chunks written, {} kept; {}",
+            "sweep {} shard {shard}: {} samples run in {:.1} s ({rate:.0} samples/s), {} chunks written, {} kept; {}",
             outcome.sweep_id,
             outcome.samples_run,
             outcome.elapsed_s,

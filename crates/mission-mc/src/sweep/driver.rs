@@ -5,6 +5,7 @@
 //! missing chunks on a thread pool (`workers`) and closes the manifest.
 
 mod resume;
+mod scheduler;
 mod workers;
 
 use std::path::Path;
@@ -23,6 +24,9 @@ use resume::ResumePlan;
 use workers::{SweepJob, Tally, WorkQueue};
 
 /// One shard of a sweep: the chunks `c` with `c mod count == index`.
+///
+/// From the CLI's `K/M` ([`Shard::parse`]) or from the variables of a Slurm
+/// job-array task ([`Shard::from_slurm_env`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Shard {
     /// 0-based shard index, `< count` (the CLI's `K/M` is 1-based).

@@ -16,12 +16,37 @@ pub enum SweepError {
         /// The allowed range.
         allowed: &'static str,
     },
+    /// `--shard slurm` outside a task of a contiguous Slurm job array: a
+    /// variable is missing, not a number or inconsistent with the others.
+    #[error(
+        "shard = slurm: {variable} {}: {problem}",
+        value.as_ref().map_or_else(|| "is not set".to_string(), |v| format!("= {v}"))
+    )]
+    SlurmArray {
+        /// The environment variable at fault (`SLURM_ARRAY_TASK_ID`, ...).
+        variable: &'static str,
+        /// Its value, `None` if it is not set.
+        value: Option<String>,
+        /// What it must be.
+        problem: &'static str,
+    },
     /// The output directory already holds a sweep and `resume` was not asked.
     #[error(
         "{} already holds a sweep (pass --resume to continue it, or choose another --out)",
         dir.display()
     )]
     AlreadyExists {
+        /// The directory.
+        dir: PathBuf,
+    },
+    /// A directory given as a sweep holds no manifest, nor does any of its
+    /// sub-directories.
+    #[error(
+        "{} holds no sweep: no {} in it or in its sub-directories",
+        dir.display(),
+        super::MANIFEST_FILE
+    )]
+    NoSweep {
         /// The directory.
         dir: PathBuf,
     },

@@ -16,6 +16,12 @@
 //! renamed into place once complete; `DIR/manifest.json` records the
 //! settings, the runner's settings, the version and the timing.
 //!
+//! A shard is chosen by `K/M` or, in a Slurm job-array task, by
+//! [`Shard::from_slurm_env`]; [`sweep_status`] reads the progress of a
+//! sweep or of its shard directories (samples done, rate, ETA, the
+//! incomplete shards) from the files alone, and [`compare_sweeps`] checks
+//! two sweeps row for row, bit for bit.
+//!
 //! The real runner is [`SimRunnerFactory`] (the closed-loop simulator of
 //! [`mission_sim`]); [`SyntheticRunnerFactory`] is a test double for the
 //! machinery, flagged `test_double: true` in every manifest.
@@ -38,6 +44,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod compare;
 mod design;
 mod driver;
 mod error;
@@ -45,15 +52,18 @@ mod manifest;
 mod merge;
 mod replay;
 mod sim_runner;
+mod status;
 mod store;
 mod synthetic;
 
+pub use compare::{RowDifference, SweepComparison, compare_sweeps};
 pub use design::{Design, GridDesign, UniformDesign};
 pub use driver::{NoProgress, Progress, Shard, SweepOutcome, SweepSettings, run_sweep};
 pub use error::SweepError;
 pub use manifest::{MANIFEST_FILE, Manifest, SweepFingerprint, Timing};
 pub use merge::merge_shards;
 pub use sim_runner::{LatencySplit, SimRunner, SimRunnerFactory};
+pub use status::{ShardStatus, SweepStatus, sweep_status};
 pub use store::{
     CHUNKS_DIR, SampleRow, chunk_file_name, read_chunk, read_row, read_sweep, read_sweep_partial,
     write_chunk_atomic,
