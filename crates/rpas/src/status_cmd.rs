@@ -53,17 +53,22 @@ fn print_table(g: &SweepStatus, now_s: f64) {
     );
     #[allow(clippy::cast_precision_loss)]
     let percent = 100.0 * g.samples_done() as f64 / g.samples.max(1) as f64;
-    let state = if g.complete() {
+    // The summed rate is that of the shards still to finish: a complete
+    // sweep has none, and says so rather than "rate unknown".
+    let progress = if g.complete() {
         "complete".to_string()
     } else {
-        format!("incomplete: {}", shard_list(&g.incomplete()))
+        format!(
+            "{}, ETA {}; incomplete: {}",
+            rate_text(g.samples_per_s()),
+            eta_text(g.eta_s()),
+            shard_list(&g.incomplete())
+        )
     };
     println!(
-        "  {}/{} samples ({percent:.1} %), {}, ETA {}; {state}",
+        "  {}/{} samples ({percent:.1} %), {progress}",
         g.samples_done(),
         g.samples,
-        rate_text(g.samples_per_s()),
-        eta_text(g.eta_s()),
     );
     println!(
         "  {:<7} {:>17} {:>11} {:>10} {:>9} {:>9} {:>11}  dir",
