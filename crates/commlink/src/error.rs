@@ -1,6 +1,6 @@
 //! The crate's error type.
 
-use rcp_metrics::{Probability, RcpError, Seconds};
+use rcp_metrics::{Compact, Probability, RcpError, Seconds};
 
 /// An input to a link model, a trace, a delay line or a channel was invalid.
 ///
@@ -16,7 +16,7 @@ pub enum LinkError {
     Rcp(#[from] RcpError),
     /// A number was NaN, infinite where a finite value is needed, or outside
     /// its allowed range.
-    #[error("`{field}` must be {allowed}, got {value}")]
+    #[error("`{field}` must be {allowed}, got {}", Compact(*.value))]
     OutOfRange {
         /// The name of the offending field.
         field: &'static str,
@@ -27,7 +27,11 @@ pub enum LinkError {
     },
     /// A time that must increase from call to call (a push into a delay line,
     /// a switching time of a trace, a send time) did not.
-    #[error("`{field}` must be greater than the previous value {previous}, got {value}")]
+    #[error(
+        "`{field}` must be greater than the previous value {}, got {}",
+        Compact(*.previous),
+        Compact(*.value)
+    )]
     NotIncreasing {
         /// The name of the offending field.
         field: &'static str,
@@ -37,7 +41,11 @@ pub enum LinkError {
         previous: f64,
     },
     /// Two fields that are each valid contradict each other.
-    #[error("`{field}` ({value}) must be {relation} `{other}` ({other_value})")]
+    #[error(
+        "`{field}` ({}) must be {relation} `{other}` ({})",
+        Compact(*.value),
+        Compact(*.other_value)
+    )]
     Inconsistent {
         /// The name of the first field.
         field: &'static str,
@@ -54,7 +62,9 @@ pub enum LinkError {
     /// (the sample was overwritten): raise `max_delay_s` or lower the push
     /// rate.
     #[error(
-        "`t_s` = {t_s} s is older than the oldest retained sample ({oldest_s} s); raise `max_delay_s` or push less often"
+        "`t_s` = {} s is older than the oldest retained sample ({} s); raise `max_delay_s` or push less often",
+        Compact(*.t_s),
+        Compact(*.oldest_s)
     )]
     TooOld {
         /// The requested time (s).

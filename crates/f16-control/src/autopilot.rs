@@ -406,7 +406,10 @@ pub enum AutopilotError {
     #[error("`waypoints` must hold at least one waypoint")]
     NoWaypoints,
     /// A waypoint coordinate is NaN or infinite.
-    #[error("waypoint {index}: `{field}` must be finite, got {value}")]
+    #[error(
+        "waypoint {index}: `{field}` must be finite, got {}",
+        f16_dynamics::Compact(*.value)
+    )]
     NonFiniteWaypoint {
         /// Position in the list.
         index: usize,

@@ -129,7 +129,7 @@ pub struct Design {
 #[non_exhaustive]
 pub enum DesignError {
     /// A weight is negative or not finite, or `R` is not positive.
-    #[error("`{field}` must be {allowed}, got {value}")]
+    #[error("`{field}` must be {allowed}, got {}", f16_dynamics::Compact(*.value))]
     Weight {
         /// The weight, e.g. `q_lat[3]`.
         field: String,

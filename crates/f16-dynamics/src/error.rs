@@ -1,11 +1,18 @@
 //! Error types of the crate.
 
+use crate::Compact;
+
 /// An invalid parameter of a settings struct or of a request.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum ParameterError {
     /// A numeric field is outside its allowed closed range (or not finite).
-    #[error("{field} = {value} is outside the allowed range [{min}, {max}]")]
+    #[error(
+        "{field} = {} is outside the allowed range [{}, {}]",
+        Compact(*.value),
+        Compact(*.min),
+        Compact(*.max)
+    )]
     OutOfRange {
         /// Name of the field, with its unit.
         field: &'static str,
@@ -17,7 +24,11 @@ pub enum ParameterError {
         max: f64,
     },
     /// A lower bound is not below its upper bound.
-    #[error("{field}: lower bound {lower} is not below upper bound {upper}")]
+    #[error(
+        "{field}: lower bound {} is not below upper bound {}",
+        Compact(*.lower),
+        Compact(*.upper)
+    )]
     EmptyRange {
         /// Name of the bounded quantity, with its unit.
         field: &'static str,

@@ -38,6 +38,7 @@
 
 pub mod aero;
 pub mod atmosphere;
+mod display;
 pub mod engine;
 mod envelope;
 mod error;
@@ -51,6 +52,7 @@ mod trim;
 pub use nalgebra;
 
 pub use aero::AeroModel;
+pub use display::Compact;
 pub use envelope::{Envelope, EnvelopeViolation};
 pub use error::ParameterError;
 pub use linearize::{LinearModel, LinearizeSettings, OutputOptions, linearize};

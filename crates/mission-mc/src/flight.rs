@@ -34,7 +34,7 @@ use crate::sweep::{RunnerFactory, SampleSpec, SimRunner, SimRunnerFactory};
 #[non_exhaustive]
 pub enum FlightError {
     /// An argument out of range: `{field} must be {allowed}, got {value}`.
-    #[error("{field} must be {allowed}, got {value}")]
+    #[error("{field} must be {allowed}, got {}", rcp_metrics::Compact(*.value))]
     Argument {
         /// The argument (`availability`, `latency_s`, `uplink_latency_s`,
         /// `downlink_latency_s`, `trajectory_rate_hz`).

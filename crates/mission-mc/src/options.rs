@@ -30,7 +30,7 @@ use mission_sim::{
     ArrivalRule, Autonomy, CaptureCheck, Jitter, LostLinkPolicy, Mission, SampledStation, SimError,
     SimSettings, Station,
 };
-use rcp_metrics::{LinkFamily, Rate};
+use rcp_metrics::{Compact, LinkFamily, Rate};
 
 use crate::sweep::{LatencySplit, SimRunnerFactory};
 
@@ -197,7 +197,9 @@ impl OptionError {
     pub fn render(&self, style: Style) -> String {
         let me = spelled(&self.option, style);
         match &self.problem {
-            Problem::Range { value, allowed } => format!("{me} must be {allowed}, got {value}"),
+            Problem::Range { value, allowed } => {
+                format!("{me} must be {allowed}, got {}", Compact(*value))
+            }
             Problem::Name { value, allowed } => {
                 format!("{me} must be one of {allowed}, got {value:?}")
             }

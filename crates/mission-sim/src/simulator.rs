@@ -62,7 +62,7 @@ pub type SimState = [f64; SIM_STATES];
 #[non_exhaustive]
 pub enum SimError {
     /// A run argument or setting is out of range.
-    #[error("`{field}` must be {allowed}, got {value}")]
+    #[error("`{field}` must be {allowed}, got {}", rcp_metrics::Compact(*.value))]
     Setting {
         /// The argument or setting.
         field: &'static str,

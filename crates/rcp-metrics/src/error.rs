@@ -1,5 +1,7 @@
 //! The crate's error type.
 
+use crate::Compact;
+
 /// An input to an RCP formula was outside its allowed range.
 ///
 /// Every variant names the offending field (as the caller knows it, e.g.
@@ -10,7 +12,7 @@
 pub enum RcpError {
     /// A number was NaN, infinite where a finite value is needed, or outside
     /// its allowed range.
-    #[error("`{field}` must be {allowed}, got {value}")]
+    #[error("`{field}` must be {allowed}, got {}", Compact(*.value))]
     OutOfRange {
         /// The name of the offending field.
         field: &'static str,
@@ -20,7 +22,11 @@ pub enum RcpError {
         allowed: &'static str,
     },
     /// Two fields that are each valid contradict each other.
-    #[error("`{field}` ({value}) must be {relation} `{other}` ({other_value})")]
+    #[error(
+        "`{field}` ({}) must be {relation} `{other}` ({})",
+        Compact(*.value),
+        Compact(*.other_value)
+    )]
     Inconsistent {
         /// The name of the first field.
         field: &'static str,

@@ -32,7 +32,9 @@
 //! - [`transaction_time`] and [`BitratePreset`] (VHF ACARS, AeroMACS, VDL
 //!   Mode 2, each with its source);
 //! - [`RcpSpec`] (ICAO RCP 240/D built in, user-defined ones as data) and
-//!   [`RcpSpec::check`], which returns a [`ComplianceReport`].
+//!   [`RcpSpec::check`], which returns a [`ComplianceReport`];
+//! - [`Compact`], how every error message of the workspace writes a float
+//!   (`1e308`, not 309 digits).
 //!
 //! # Example
 //! The paper's ACARS case: seven doubles per message over 2.4 kbit/s at
@@ -60,12 +62,14 @@
 #![deny(missing_docs)]
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
+mod display;
 mod error;
 mod link;
 pub mod spec;
 mod transaction;
 mod units;
 
+pub use display::Compact;
 pub use error::{RcpError, Result};
 pub use link::{LatencyLimit, LinkFamily, LinkRates, communicability_normalized};
 pub use spec::{Bound, ComplianceReport, Criterion, LinkPerformance, RcpSpec, Status};

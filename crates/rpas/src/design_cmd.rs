@@ -17,7 +17,7 @@ fn parse_finite(s: &str) -> std::result::Result<f64, String> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(format!("must be finite, got {v}"))
+        Err(format!("must be finite, got {}", rcp_metrics::Compact(v)))
     }
 }
 
@@ -34,7 +34,10 @@ fn parse_diag<const N: usize>(s: &str) -> std::result::Result<[f64; N], String> 
         .try_into()
         .map_err(|v: Vec<f64>| format!("expected {N} comma-separated values, got {}", v.len()))?;
     if let Some(bad) = arr.iter().find(|x| !(x.is_finite() && **x >= 0.0)) {
-        return Err(format!("every weight must be finite and >= 0, got {bad}"));
+        return Err(format!(
+            "every weight must be finite and >= 0, got {}",
+            rcp_metrics::Compact(*bad)
+        ));
     }
     Ok(arr)
 }

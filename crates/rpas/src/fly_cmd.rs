@@ -115,7 +115,10 @@ fn flight_of_flags(args: &FlyArgs) -> Result<Flight> {
                 "downlink_latency_s" => "--downlink-latency",
                 _ => "--availability",
             };
-            anyhow::anyhow!("{flag} must be {allowed}, got {value}")
+            anyhow::anyhow!(
+                "{flag} must be {allowed}, got {}",
+                rcp_metrics::Compact(value)
+            )
         }
         other => anyhow::Error::new(other),
     };
@@ -167,7 +170,10 @@ struct Outputs {
 
 fn outputs(args: &FlyArgs) -> Result<Outputs> {
     if !(args.rate > 0.0 && args.rate <= 10_000.0) {
-        bail!("--rate must be in (0, 10000] Hz, got {}", args.rate);
+        bail!(
+            "--rate must be in (0, 10000] Hz, got {}",
+            rcp_metrics::Compact(args.rate)
+        );
     }
     let trajectory = match &args.trajectory {
         Some(p) => Some((p.clone(), TrajectoryFormat::of(p)?)),

@@ -1,4 +1,5 @@
-//! `rpas missions`: list the built-in mission presets.
+//! `rpas missions`: list the built-in mission presets, or print one as a
+//! mission file to start from (`--toml NAME`).
 
 use anyhow::Result;
 use clap::Args;
@@ -11,9 +12,18 @@ pub(crate) struct MissionsArgs {
     /// Print one JSON array.
     #[arg(long)]
     json: bool,
+    /// Print the preset (or mission file) NAME as a mission file to start
+    /// from: `rpas missions --toml paper-s1 > my-mission.toml`.
+    #[arg(long, value_name = "NAME", conflicts_with = "json")]
+    toml: Option<String>,
 }
 
 pub(crate) fn run(args: &MissionsArgs) -> Result<()> {
+    if let Some(name) = &args.toml {
+        let m = Mission::load(name)?;
+        print!("{}", m.to_toml()?);
+        return Ok(());
+    }
     let mut all = Vec::new();
     for name in PRESETS {
         let m = Mission::preset(name)?;

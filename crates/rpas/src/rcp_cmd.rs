@@ -3,7 +3,9 @@
 use anyhow::{Context, Result};
 use clap::Args;
 use mission_mc::rcp::{RcpOutcome, RcpQuery, RcpQueryError, bound_str, rcp_outcome, to_json};
-use rcp_metrics::{Bitrate, BitratePreset, LatencyLimit, LinkFamily, Probability, Seconds};
+use rcp_metrics::{
+    Bitrate, BitratePreset, Compact, LatencyLimit, LinkFamily, Probability, Seconds,
+};
 
 /// Flags of `rpas rcp`.
 #[derive(Debug, Args)]
@@ -58,14 +60,17 @@ fn parse_probability(s: &str) -> std::result::Result<f64, String> {
     let v: f64 = s.parse().map_err(|e| format!("not a number: {e}"))?;
     Probability::new_named("value", v)
         .map(Probability::get)
-        .map_err(|_| format!("must be a probability in [0, 1], got {v}"))
+        .map_err(|_| format!("must be a probability in [0, 1], got {}", Compact(v)))
 }
 
 fn parse_seconds(s: &str) -> std::result::Result<f64, String> {
     let v: f64 = s.parse().map_err(|e| format!("not a number: {e}"))?;
-    Seconds::new(v)
-        .map(Seconds::get)
-        .map_err(|_| format!("must be a finite duration in [0, inf) s, got {v}"))
+    Seconds::new(v).map(Seconds::get).map_err(|_| {
+        format!(
+            "must be a finite duration in [0, inf) s, got {}",
+            Compact(v)
+        )
+    })
 }
 
 fn parse_bits(s: &str) -> std::result::Result<f64, String> {
@@ -73,7 +78,10 @@ fn parse_bits(s: &str) -> std::result::Result<f64, String> {
     if v.is_finite() && v >= 0.0 {
         Ok(v)
     } else {
-        Err(format!("must be a finite size in [0, inf) bits, got {v}"))
+        Err(format!(
+            "must be a finite size in [0, inf) bits, got {}",
+            Compact(v)
+        ))
     }
 }
 

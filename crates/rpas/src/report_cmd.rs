@@ -100,10 +100,16 @@ fn latency_section(args: &ReportArgs) -> Result<Option<LatencySection>> {
         return Ok(None);
     }
     if !(max > 0.0 && max <= 10.0) {
-        anyhow::bail!("--latency-scan-max-s must be in (0, 10] s (0: no scan), got {max}");
+        anyhow::bail!(
+            "--latency-scan-max-s must be in (0, 10] s (0: no scan), got {}",
+            rcp_metrics::Compact(max)
+        );
     }
     if !(1e-4..=1.0).contains(&step) {
-        anyhow::bail!("--latency-scan-step-s must be in [1e-4, 1] s, got {step}");
+        anyhow::bail!(
+            "--latency-scan-step-s must be in [1e-4, 1] s, got {}",
+            rcp_metrics::Compact(step)
+        );
     }
     let n = (max / step).round();
     #[allow(

@@ -96,7 +96,7 @@ pub enum MarginError {
         omega_rad_s: f64,
     },
     /// A setting is out of range.
-    #[error("`{field}` must be {allowed}, got {value}")]
+    #[error("`{field}` must be {allowed}, got {}", f16_dynamics::Compact(*.value))]
     Setting {
         /// The setting.
         field: &'static str,

@@ -2,6 +2,7 @@
 
 use commlink::{SampleRng, Substream, substream_rng};
 use rand::RngExt;
+use rcp_metrics::Compact;
 use serde::{Deserialize, Serialize};
 
 use super::SampleSpec;
@@ -164,7 +165,7 @@ impl Axis {
 fn out_of_range(field: &'static str, value: f64, allowed: &'static str) -> SweepError {
     SweepError::OutOfRange {
         field,
-        value: value.to_string(),
+        value: Compact(value).to_string(),
         allowed,
     }
 }

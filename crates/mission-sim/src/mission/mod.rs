@@ -33,8 +33,10 @@
 //! alt_ft = [1000.0, 10000.0]
 //! ```
 //! Unknown keys are errors; every error names its TOML key.
+//! [`Mission::to_toml`] writes a mission (a preset, say) as such a file.
 
 mod file;
+mod write;
 
 use std::f64::consts::PI;
 
@@ -96,7 +98,10 @@ pub enum MissionError {
     #[error("mission file: {0}")]
     Parse(String),
     /// A value is out of range.
-    #[error("mission file: `{key}` must be {allowed}, got {value}")]
+    #[error(
+        "mission file: `{key}` must be {allowed}, got {}",
+        rcp_metrics::Compact(*.value)
+    )]
     OutOfRange {
         /// The TOML key.
         key: String,
@@ -121,6 +126,15 @@ pub enum MissionError {
     /// Unknown preset.
     #[error("unknown mission preset {0:?}; `rpas missions` lists them")]
     UnknownPreset(String),
+    /// A mission that a mission file cannot describe (custom gains or
+    /// autopilot settings, say), from [`Mission::to_toml`].
+    #[error("the mission's {what} cannot be written to a mission file: {why}")]
+    NotRepresentable {
+        /// What cannot be written.
+        what: &'static str,
+        /// Why.
+        why: &'static str,
+    },
     /// The file could not be read.
     #[error("cannot read mission file {path}: {message}")]
     Io {
