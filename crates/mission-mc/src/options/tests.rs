@@ -1,0 +1,77 @@
+//! Options by name against the factory they build, and their errors.
+
+use mission_sim::CaptureCheck;
+use mission_sim::integrate::Method;
+
+use super::*;
+
+fn text(s: &str) -> OptionValue {
+    OptionValue::Text(s.into())
+}
+
+#[test]
+fn options_by_name_configure_the_factory() {
+    let mut o = SimOptions::default();
+    o.set("lost_link", text("hold-last")).unwrap();
+    o.set("integrator", text("rk4")).unwrap();
+    o.set("rk4_step", OptionValue::Number(0.005)).unwrap();
+    o.set("capture", text("grid")).unwrap();
+    o.set("latency_model", text("round-trip")).unwrap();
+    o.set("max_steps", OptionValue::Integer(1000)).unwrap();
+    let f = o.factory(Mission::paper_s2()).unwrap();
+    assert_eq!(f.settings.lost_link, LostLinkPolicy::HoldLast);
+    assert_eq!(f.settings.method, Method::Rk4 { h_s: 0.005 });
+    assert_eq!(f.settings.capture, CaptureCheck::Grid { rate_hz: 30.0 });
+    assert_eq!(f.latency, LatencySplit::RoundTrip);
+    assert_eq!(f.settings.max_steps, 1000);
+    assert_eq!(
+        o.given(),
+        [
+            "lost_link",
+            "latency_model",
+            "integrator",
+            "rk4_step",
+            "capture",
+            "max_steps"
+        ]
+    );
+    // Nothing given: the mission's configuration.
+    let d = SimOptions::default().factory(Mission::paper_s2()).unwrap();
+    assert_eq!(d, SimRunnerFactory::new(Mission::paper_s2()));
+}
+
+#[test]
+fn bad_options_name_themselves_in_either_style() {
+    let mut o = SimOptions::default();
+    let e = o.set("autonomy", text("drone")).unwrap_err();
+    assert_eq!(
+        e.render(Style::Keyword),
+        "autonomy must be one of remote-pilot, remote-autopilot, onboard, got \"drone\""
+    );
+    let e = o.set("colour", OptionValue::Number(1.0)).unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("colour is not a simulator option")
+    );
+    assert!(o.set("rtol", text("tight")).is_err());
+    o.set("rtol", OptionValue::Number(0.5)).unwrap();
+    let e = o.factory(Mission::paper_s2()).unwrap_err();
+    assert_eq!(
+        e.render(Style::Flag),
+        "--rtol must be in [1e-14, 0.1], got 0.5"
+    );
+    assert_eq!(
+        e.render(Style::Keyword),
+        "rtol must be in [1e-14, 0.1], got 0.5"
+    );
+    let mut o = SimOptions::default();
+    o.set("integrator", text("rk4")).unwrap();
+    o.set("atol", OptionValue::Number(1e-6)).unwrap();
+    let e = o.factory(Mission::paper_s2()).unwrap_err();
+    assert_eq!(e.render(Style::Flag), "--atol needs --integrator dopri5");
+    assert_eq!(e.render(Style::Keyword), "atol needs integrator=\"dopri5\"");
+    let mut o = SimOptions::default();
+    o.set("jitter_s", OptionValue::Number(0.01)).unwrap();
+    let e = o.factory(Mission::paper_s2()).unwrap_err();
+    assert_eq!(e.render(Style::Flag), "--jitter-s needs --station sampled");
+}
