@@ -12,6 +12,10 @@
 //! - [`envelope`]: 2-D histograms with Wilson 95 % intervals,
 //!   completion-time statistics, the communicability analysis against the
 //!   closed-form `P_comm`, the maximum tolerable latency.
+//! - [`surface`]: a smooth success surface fitted to the samples
+//!   (penalized logistic regression on a tensor-product B-spline basis in
+//!   `(P_A, eps)`) with a delta-method confidence band, its contours and the
+//!   maximum tolerable latency it implies.
 //! - `plot` and `report` (feature `figures`): heatmaps with contours,
 //!   communicability and latency plots, trajectory and flight figures, and
 //!   the figures and HTML page of a report.
@@ -45,4 +49,5 @@ pub mod plot;
 pub mod rcp;
 #[cfg(feature = "figures")]
 pub mod report;
+pub mod surface;
 pub mod sweep;

@@ -6,6 +6,7 @@ use anyhow::{Context, Result};
 use clap::Args;
 use mission_mc::envelope::{EnvelopeReport, EnvelopeSettings};
 use mission_mc::report::{self, Figure};
+use mission_mc::surface::SurfaceSettings;
 
 /// Flags of the envelope analysis shared by `rpas envelope` and `rpas report`.
 #[derive(Debug, Clone, Args)]
@@ -13,8 +14,8 @@ pub(crate) struct EnvelopeFlags {
     /// Histogram bins per axis, comma-separated, each in 1..=1000.
     #[arg(long, value_delimiter = ',', default_value = "10,25,50,100")]
     resolutions: Vec<usize>,
-    /// Success levels of the maximum-tolerable-latency table, in (0, 1].
-    #[arg(long, value_delimiter = ',', default_value = "0.95,0.99")]
+    /// Success levels of the maximum tolerable latency, in (0, 1].
+    #[arg(long, value_delimiter = ',', default_value = "0.5,0.8,0.9,0.95")]
     levels: Vec<f64>,
     /// Message size S_bits (bits) of tau_msg = S_bits / R_bitrate.
     #[arg(long, default_value_t = 448.0)]
@@ -31,6 +32,17 @@ pub(crate) struct EnvelopeFlags {
     /// Latency bins of the maximum-tolerable-latency table.
     #[arg(long, default_value_t = 20)]
     latency_eps_bins: usize,
+    /// Runs a histogram bin must expect (runs / bins) for its resolution
+    /// to be drawn (the coarsest always is), and the count below which a
+    /// bin is crossed out; 0 keeps every resolution.
+    #[arg(long, default_value_t = 20)]
+    min_bin_count: u64,
+    /// Skip the fitted success surface.
+    #[arg(long)]
+    no_surface: bool,
+    /// B-splines per axis of the fitted surface, in 1..=25.
+    #[arg(long, value_name = "N", default_value_t = 10)]
+    surface_basis: usize,
 }
 
 impl EnvelopeFlags {
@@ -45,6 +57,12 @@ impl EnvelopeFlags {
             comm_eps_interval_s: self.comm_eps_interval,
             latency_pa_bins: self.latency_pa_bins,
             latency_eps_bins: self.latency_eps_bins,
+            min_bin_count: self.min_bin_count,
+            surface: (!self.no_surface).then(|| SurfaceSettings {
+                basis_pa: self.surface_basis,
+                basis_eps: self.surface_basis,
+                ..SurfaceSettings::default()
+            }),
             ..EnvelopeSettings::default()
         }
     }

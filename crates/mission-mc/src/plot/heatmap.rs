@@ -1,15 +1,16 @@
-//! Heatmaps of a gridded field over `(eps, P_A)` ([`heatmap`]): cells
-//! coloured by value ([`MapKind`] chooses the scale), labelled
-//! marching-squares contour lines and a colour bar.
+//! Heatmaps of a gridded field over `(eps, P_A)` ([`heatmap`],
+//! [`heatmap_layered`]): cells coloured by value ([`MapKind`] chooses the
+//! scale), sparse cells crossed out, labelled marching-squares contour
+//! lines (with the contours of a band's lower and upper surfaces) and a
+//! colour bar.
 
 use std::path::{Path, PathBuf};
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::colors::colormaps::ViridisRGB;
 
-use super::{Chart, PlotError, Segment, draw_err, ensure_font, marching_squares};
-use crate::envelope::Histogram2d;
+use super::scale::{colour, default_levels, level_label, value_range};
+use super::{Chart, Field, PlotError, Segment, draw_err, ensure_font, marching_squares};
 
 /// Figure size (pixels) of the heatmaps.
 const SIZE: (u32, u32) = (900, 650);
@@ -23,166 +24,19 @@ pub enum MapKind {
     CompletionTime,
     /// A difference (percentage points), diverging blue-white-red, symmetric.
     DifferencePoints,
+    /// The width of an interval (percentage points), viridis from 0.
+    WidthPoints,
 }
 
-/// A gridded field over `(eps, P_A)` to draw: cell edges and one value per
-/// cell (NaN for no data), availability-major as in [`Histogram2d`].
-#[derive(Debug, Clone, PartialEq)]
-pub struct Field {
-    /// `n_eps + 1` latency edges (s).
-    pub eps_edges_s: Vec<f64>,
-    /// `n_pa + 1` availability edges.
-    pub pa_edges: Vec<f64>,
-    /// `n_pa * n_eps` values.
-    pub values: Vec<f64>,
-}
-
-impl Field {
-    /// The success rate (%) of each bin of `h`.
-    #[must_use]
-    pub fn success_percent(h: &Histogram2d) -> Self {
-        Self::from_hist(h, |b| b.success_rate.map_or(f64::NAN, |r| 100.0 * r))
-    }
-
-    /// The mean completion time (s) of each bin of `h`.
-    #[must_use]
-    pub fn completion_time(h: &Histogram2d) -> Self {
-        Self::from_hist(h, |b| b.time_mean_s.unwrap_or(f64::NAN))
-    }
-
-    /// One value per bin of `h`, from its statistics by `f`.
-    fn from_hist(h: &Histogram2d, f: impl Fn(&crate::envelope::BinStats) -> f64) -> Self {
-        Self {
-            eps_edges_s: h.eps_edges_s.clone(),
-            pa_edges: h.pa_edges.clone(),
-            values: h.bins.iter().map(f).collect(),
-        }
-    }
-
-    /// `self - other`, cell by cell (same grid required, else `None`).
-    #[must_use]
-    pub fn minus(&self, other: &Self) -> Option<Self> {
-        (self.values.len() == other.values.len()).then(|| Self {
-            eps_edges_s: self.eps_edges_s.clone(),
-            pa_edges: self.pa_edges.clone(),
-            values: self
-                .values
-                .iter()
-                .zip(&other.values)
-                .map(|(a, b)| a - b)
-                .collect(),
-        })
-    }
-
-    /// The centres of the cells between consecutive `edges`.
-    fn centres(edges: &[f64]) -> Vec<f64> {
-        edges.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect()
-    }
-}
-
-/// The diverging colour map of the difference maps at `t` in `[0, 1]`.
-fn diverging(t: f64) -> RGBColor {
-    // t in [0, 1]: blue (0) - white (0.5) - red (1).
-    let t = t.clamp(0.0, 1.0);
-    let lerp = |a: f64, b: f64, s: f64| (a + (b - a) * s).round().clamp(0.0, 255.0);
-    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-    let c = |r: f64, g: f64, b: f64| RGBColor(r as u8, g as u8, b as u8);
-    if t < 0.5 {
-        let s = t / 0.5;
-        c(
-            lerp(33.0, 255.0, s),
-            lerp(102.0, 255.0, s),
-            lerp(172.0, 255.0, s),
-        )
-    } else {
-        let s = (t - 0.5) / 0.5;
-        c(
-            lerp(255.0, 178.0, s),
-            lerp(255.0, 24.0, s),
-            lerp(255.0, 43.0, s),
-        )
-    }
-}
-
-/// The colour range of a field for `kind`.
-fn value_range(field: &Field, kind: MapKind) -> (f64, f64) {
-    let finite = field.values.iter().copied().filter(|v| v.is_finite());
-    match kind {
-        MapKind::SuccessPercent => (0.0, 100.0),
-        MapKind::CompletionTime => {
-            let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-                (a.min(v), b.max(v))
-            });
-            if lo.is_finite() && hi > lo {
-                (lo, hi)
-            } else if lo.is_finite() {
-                (lo - 1.0, lo + 1.0)
-            } else {
-                (0.0, 1.0)
-            }
-        }
-        MapKind::DifferencePoints => {
-            let m = finite.fold(0.0_f64, |a, v| a.max(v.abs())).max(1.0);
-            (-m, m)
-        }
-    }
-}
-
-/// The colour of `kind`'s map at `t` in `[0, 1]` (clamped).
-fn colour(kind: MapKind, t: f64) -> RGBColor {
-    match kind {
-        MapKind::DifferencePoints => diverging(t),
-        _ => ViridisRGB::get_color(t.clamp(0.0, 1.0)),
-    }
-}
-
-/// Contour levels to draw for `kind` over `range`.
-fn default_levels(kind: MapKind, range: (f64, f64)) -> Vec<f64> {
-    match kind {
-        MapKind::SuccessPercent => vec![50.0, 80.0, 90.0, 95.0, 99.0],
-        MapKind::CompletionTime => {
-            let step = nice_step((range.1 - range.0) / 5.0);
-            let mut v = Vec::new();
-            let mut x = (range.0 / step).ceil() * step;
-            while x < range.1 && v.len() < 12 {
-                v.push(x);
-                x += step;
-            }
-            v
-        }
-        MapKind::DifferencePoints => {
-            let step = nice_step(range.1 / 2.0);
-            vec![-2.0 * step, -step, step, 2.0 * step]
-        }
-    }
-}
-
-/// `raw` rounded to 1, 2, 5 or 10 times a power of ten (1 if `raw` is not
-/// positive and finite).
-fn nice_step(raw: f64) -> f64 {
-    if !(raw.is_finite() && raw > 0.0) {
-        return 1.0;
-    }
-    let p = 10f64.powf(raw.log10().floor());
-    let m = raw / p;
-    p * if m < 1.5 {
-        1.0
-    } else if m < 3.5 {
-        2.0
-    } else if m < 7.5 {
-        5.0
-    } else {
-        10.0
-    }
-}
-
-/// The label of the contour at `level` on `kind`'s map.
-fn level_label(kind: MapKind, level: f64) -> String {
-    match kind {
-        MapKind::SuccessPercent => format!("{level:.0}%"),
-        MapKind::CompletionTime => format!("{level:.0} s"),
-        MapKind::DifferencePoints => format!("{level:+.0} pt"),
-    }
+/// What a heatmap may draw over its cells.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct MapLayers<'a> {
+    /// The lower and upper surfaces of a band: their contours at the map's
+    /// levels are drawn as thin white lines on either side of each contour.
+    pub bands: Option<(&'a Field, &'a Field)>,
+    /// What a crossed-out cell means (printed under the map when a cell is
+    /// sparse), e.g. `"crossed out: fewer than 20 runs"`.
+    pub sparse_label: &'a str,
 }
 
 /// Draws `field` as a heatmap over (eps, P_A) with a colour bar and
@@ -198,6 +52,21 @@ pub fn heatmap(
     kind: MapKind,
     title: &str,
     note: &str,
+) -> Result<Vec<PathBuf>, PlotError> {
+    heatmap_layered(stem, field, kind, (title, note), &MapLayers::default())
+}
+
+/// [`heatmap`] with `layers` drawn over the cells; `(title, note)` as
+/// there.
+///
+/// # Errors
+/// [`PlotError`] naming the file.
+pub fn heatmap_layered(
+    stem: &Path,
+    field: &Field,
+    kind: MapKind,
+    (title, note): (&str, &str),
+    layers: &MapLayers<'_>,
 ) -> Result<Vec<PathBuf>, PlotError> {
     let range = value_range(field, kind);
     let levels = default_levels(kind, range);
@@ -215,13 +84,36 @@ pub fn heatmap(
         .iter()
         .map(|&l| (l, marching_squares(&xs, &ys, &field.values, l)))
         .collect();
+    let band_contours: Vec<Segment> = layers
+        .bands
+        .filter(|(lo, hi)| {
+            lo.values.len() == field.values.len() && hi.values.len() == lo.values.len()
+        })
+        .map(|(lo, hi)| {
+            levels
+                .iter()
+                .flat_map(|&l| {
+                    let mut v = marching_squares(&xs, &ys, &lo.values, l);
+                    v.extend(marching_squares(&xs, &ys, &hi.values, l));
+                    v
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    let sparse_label = if (0..field.values.len()).any(|k| field.is_sparse(k)) {
+        layers.sparse_label
+    } else {
+        ""
+    };
     let map = Map {
         field,
         kind,
         title,
         note,
+        sparse_label,
         range,
         contours,
+        band_contours,
         n_eps,
         n_pa,
         x: (field.eps_edges_s[0], field.eps_edges_s[n_eps]),
@@ -254,10 +146,14 @@ struct Map<'a> {
     title: &'a str,
     /// A note printed in red at the bottom when not empty.
     note: &'a str,
+    /// What crossed-out cells mean, printed at the bottom (empty: none).
+    sparse_label: &'a str,
     /// The colour range ([`value_range`]).
     range: (f64, f64),
     /// The contour levels and their segments.
     contours: Vec<(f64, Vec<Segment>)>,
+    /// The contours of the band's surfaces.
+    band_contours: Vec<Segment>,
     /// Number of latency cells.
     n_eps: usize,
     /// Number of availability cells.
@@ -280,14 +176,30 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, m: &Map<'_>) -> Resul
     let (main, bar) = root.split_horizontally(SIZE.0 - 130);
     let mut chart = map_chart(&main, m)?;
     draw_cells(&mut chart, m)?;
+    chart
+        .draw_series(
+            m.band_contours
+                .iter()
+                .map(|s| PathElement::new(vec![s[0], s[1]], WHITE.mix(0.9).stroke_width(1))),
+        )
+        .map_err(|x| err(&x))?;
     for (level, segs) in &m.contours {
         draw_contour(&mut chart, m, *level, segs)?;
     }
+    let bottom = i32::try_from(SIZE.1).unwrap_or(650) - 20;
     if !m.note.is_empty() {
         root.draw(&Text::new(
             m.note.to_string(),
-            (10, i32::try_from(SIZE.1).unwrap_or(650) - 20),
+            (10, bottom),
             ("sans-serif", 15).into_font().color(&RED),
+        ))
+        .map_err(|x| err(&x))?;
+    }
+    if !m.sparse_label.is_empty() {
+        root.draw(&Text::new(
+            m.sparse_label.to_string(),
+            (if m.note.is_empty() { 10 } else { 540 }, bottom),
+            ("sans-serif", 14).into_font().color(&RGBColor(60, 60, 60)),
         ))
         .map_err(|x| err(&x))?;
     }
@@ -344,6 +256,21 @@ fn draw_cells<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, m: &Map<'_>) -> Res
                         c,
                     )
                 }),
+        )
+        .map_err(|x| err(&x))?;
+    let crossed = (0..m.n_pa)
+        .flat_map(|i| (0..n_eps).map(move |j| (i, j)))
+        .filter(|&(i, j)| field.is_sparse(i * n_eps + j))
+        .flat_map(|(i, j)| {
+            let (x0, x1) = (field.eps_edges_s[j], field.eps_edges_s[j + 1]);
+            let (y0, y1) = (field.pa_edges[i], field.pa_edges[i + 1]);
+            [[(x0, y0), (x1, y1)], [(x0, y1), (x1, y0)]]
+        });
+    chart
+        .draw_series(
+            crossed.map(|s| {
+                PathElement::new(s.to_vec(), RGBColor(40, 40, 40).mix(0.55).stroke_width(1))
+            }),
         )
         .map_err(|x| err(&x))?;
     Ok(())
@@ -404,6 +331,7 @@ fn colour_bar<DB: DrawingBackend>(
         MapKind::SuccessPercent => "Mission success rate (%)",
         MapKind::CompletionTime => "Mean completion time (s)",
         MapKind::DifferencePoints => "Difference (percentage points)",
+        MapKind::WidthPoints => "Width of the 95% interval (points)",
     };
     let mut cb = ChartBuilder::on(bar)
         .margin_top(45)

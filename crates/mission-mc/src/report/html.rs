@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use super::{Figure, LinearMargins};
+use super::{Figure, LinearMargins, limits_table, tables};
 use crate::envelope::EnvelopeReport;
 
 /// Latencies `(eps_lo_s, eps_hi_s, outcome)` of equal outcome in a scan.
@@ -109,13 +109,9 @@ fn pct(x: f64) -> String {
     format!("{:.2}%", 100.0 * x)
 }
 
-/// A latency (s) of the tolerable-latency table, or below its first bin.
-fn opt_s(x: Option<f64>) -> String {
-    x.map_or_else(|| "&lt; first bin".to_string(), |v| format!("{v:.3}"))
-}
-
-/// The report's `index.html`: headline numbers and the maximum tolerable
-/// latency of every section, each section's figures, the difference maps
+/// The report's `index.html`: headline numbers, how to read the figures,
+/// the maximum tolerable latency of every section, each section's surface
+/// fit, grid cells and figures, the difference maps
 /// and the trajectories (figure paths relative to `out`); `total_s` is the
 /// report's time.
 #[must_use]
@@ -168,40 +164,42 @@ pub fn index_html(
         );
     }
     let _ = write!(h, "</table><p>Total report time: {total_s:.1} s.</p>");
-    h.push_str("<h2>Maximum tolerable latency eps (s) per availability band</h2><p>Largest latency up to which the success rate stays at or above the level (estimate, with conservative and optimistic bounds from the Wilson intervals; &ldquo;+&rdquo;: reaches the top of the swept range).</p><table><tr><th>configuration</th><th>P_A band</th><th>level</th><th>eps_max</th><th>bounds</th></tr>");
+    if let Some(first) = sections.first() {
+        tables::how_to_read(&mut h, &first.report);
+    }
+    h.push_str(
+        "<h2>Maximum tolerable latency eps (ms)</h2><p>Largest latency up to which the \
+         success probability stays at or above the level, with a conservative and an \
+         optimistic bound: from the fitted surface at availabilities near the top, where the \
+         levels are reached (bounds from its 95% band), and from the bins of the availability \
+         bands (bounds from the bins' Wilson intervals). &ldquo;+&rdquo;: reaches the top of \
+         the swept range; &ldquo;&lt;&rdquo;: below the first latency; &ndash;: not reached \
+         even optimistically.</p>",
+    );
+    for s in sections {
+        limits_table::latency_tables(&mut h, &s.label, &s.report);
+    }
     for Section {
         label: split,
         report: r,
-        ..
-    } in sections
-    {
-        for l in &r.latency_limits {
-            let _ = write!(
-                h,
-                "<tr><td>{split}</td><td>[{:.2}, {:.2})</td><td>{:.0}%</td><td>{}{}</td><td>[{}, {}]</td></tr>",
-                l.pa_lo,
-                l.pa_hi,
-                100.0 * l.level,
-                opt_s(l.eps_max_s),
-                if l.censored { "+" } else { "" },
-                opt_s(l.eps_max_lo_s),
-                opt_s(l.eps_max_hi_s)
-            );
-        }
-    }
-    h.push_str("</table>");
-    for Section {
-        label: split,
         figures: figs,
-        ..
     } in sections
     {
-        let _ = write!(h, "<h2>{split}</h2>");
+        let _ = write!(
+            h,
+            "<h2>{split}</h2><p>Maps: {}.</p>",
+            tables::resolution_note(r)
+        );
+        tables::surface_summary(&mut h, r);
+        tables::cells_table(&mut h, r);
         for f in figs {
             figure_html(&mut h, out, f, &format!("{split}: "));
         }
     }
     h.push_str("<h2>Difference maps</h2>");
+    if diffs.is_empty() && sections.iter().any(|s| !s.report.cells.is_empty()) {
+        h.push_str("<p>A grid design has no maps: its configurations are compared cell by cell in the tables above.</p>");
+    }
     for f in diffs {
         figure_html(&mut h, out, f, "");
     }

@@ -1,15 +1,23 @@
 //! Reports (feature `figures`): a sweep's envelopes written with their
-//! figures ([`envelope_dir`]), the difference maps of two configurations
+//! figures ([`envelope_dir`], [`envelope_figures`]: the maps the sample
+//! count supports with sparse bins crossed out and an interval-width
+//! companion, the fitted success surface with its band, a grid design's
+//! cells, the communicability plot with Wilson bands, the maximum
+//! tolerable latency with its bounds), the difference maps of two configurations
 //! flown on the same samples ([`difference_figures`]), example trajectories
 //! and the latency-blockage strip ([`trajectory_figures`]), and the
-//! `index.html` that puts them side by side ([`index_html`]).
+//! `index.html` that puts them side by side with short tables and a
+//! paragraph on how to read them ([`index_html`]).
 //!
 //! Running the sweeps (with progress bars, resumable) is the caller's: the
 //! `rpas report` program runs them with [`crate::sweep::run_sweep`], then
 //! calls these.
 
+mod figures;
 mod html;
 mod latency;
+mod limits_table;
+mod tables;
 
 use std::path::{Path, PathBuf};
 
@@ -17,6 +25,7 @@ use f16_dynamics::idx;
 use mission_sim::{Outcome, SimError};
 use rcp_metrics::LinkFamily;
 
+pub use figures::{difference_figures, envelope_figures};
 pub use html::{LatencySection, OutcomeRun, Section, index_html};
 pub use latency::{
     LinearMargins, ScanPoint, example_flights, explain, latency_scan, latency_scan_figure,
@@ -26,10 +35,7 @@ pub use latency::{
 use crate::envelope::{
     EnvelopeError, EnvelopeReport, EnvelopeSettings, build_report, write_report,
 };
-use crate::plot::{
-    Field, MapKind, PlotError, Track, communicability_plot, heatmap, latency_limit_plot,
-    track_figure,
-};
+use crate::plot::{PlotError, Track, track_figure};
 use crate::sweep::{Manifest, RunnerFactory, SampleSpec, SimRunnerFactory, read_sweep};
 
 /// The warning printed on figures and pages of a test-double sweep.
@@ -58,7 +64,10 @@ pub enum ReportError {
     #[error("flying an example trajectory: {0}")]
     Fly(String),
     /// The sweep's manifest records a link family that cannot be rebuilt.
-    #[error("the manifest's {field} = {value} is not a valid link family")]
+    #[error(
+        "the manifest's {field} = {} is not a valid link family",
+        rcp_metrics::Compact(*.value)
+    )]
     LinkFamily {
         /// The manifest field.
         field: &'static str,
@@ -124,133 +133,6 @@ pub fn envelope_dir(
         Vec::new()
     };
     Ok((report, figs))
-}
-
-/// The note a test double's figures carry.
-fn note_of(report: &EnvelopeReport) -> &'static str {
-    if report.test_double {
-        TEST_DOUBLE_NOTE
-    } else {
-        ""
-    }
-}
-
-/// The figures of an envelope report into `out`: success and completion
-/// time maps per resolution, the communicability plot (latency intervals of
-/// `comm_eps_interval_s`) and the maximum-tolerable-latency plot.
-///
-/// # Errors
-/// [`PlotError`] naming the file.
-pub fn envelope_figures(
-    out: &Path,
-    report: &EnvelopeReport,
-    comm_eps_interval_s: f64,
-    label: &str,
-) -> Result<Vec<Figure>, PlotError> {
-    let note = note_of(report);
-    let what = format!("{} ({label}, {} runs)", report.mission, report.runs);
-    let mut figs = Vec::new();
-    for h in &report.histograms {
-        let stem = out.join(format!("success-{}x{}", h.n_eps, h.n_pa));
-        let title = format!("Mission success, {what}, {}x{} bins", h.n_eps, h.n_pa);
-        let p = heatmap(
-            &stem,
-            &Field::success_percent(h),
-            MapKind::SuccessPercent,
-            &title,
-            note,
-        )?;
-        figs.push(Figure {
-            png: p[0].clone(),
-            caption: format!(
-                "Success rate over (eps, P_A) at {}x{} bins with contours at 50/80/90/95/99%.",
-                h.n_eps, h.n_pa
-            ),
-        });
-    }
-    for h in &report.histograms {
-        let stem = out.join(format!("time-{}x{}", h.n_eps, h.n_pa));
-        let title = format!("Completion time, {what}, {}x{} bins", h.n_eps, h.n_pa);
-        let p = heatmap(
-            &stem,
-            &Field::completion_time(h),
-            MapKind::CompletionTime,
-            &title,
-            note,
-        )?;
-        figs.push(Figure {
-            png: p[0].clone(),
-            caption: format!(
-                "Mean completion time of successful runs at {}x{} bins (grey: no successful run).",
-                h.n_eps, h.n_pa
-            ),
-        });
-    }
-    let p = communicability_plot(
-        &out.join("communicability"),
-        &report.communicability,
-        report.tau_msg_s,
-        note,
-    )?;
-    figs.push(Figure {
-        png: p[0].clone(),
-        caption: format!(
-            "Success rate and completion time against P_comm (tau_msg = {:.4} s) per {comm_eps_interval_s:.2} s latency interval.",
-            report.tau_msg_s
-        ),
-    });
-    let p = latency_limit_plot(
-        &out.join("max-latency"),
-        &report.latency_limits,
-        report.eps_range_s.1,
-        note,
-    )?;
-    figs.push(Figure {
-        png: p[0].clone(),
-        caption:
-            "Largest latency up to which success stays above each level, per availability band \
-                  (bars: Wilson 95% conservative and optimistic bounds)."
-                .into(),
-    });
-    Ok(figs)
-}
-
-/// The success-rate difference maps `b - a` (percentage points) of two
-/// configurations flown on the same samples, per resolution, into `out`;
-/// `labels` names `(a, b)`.
-///
-/// # Errors
-/// [`PlotError`] naming the file.
-pub fn difference_figures(
-    out: &Path,
-    (a, b): (&EnvelopeReport, &EnvelopeReport),
-    labels: (&str, &str),
-) -> Result<Vec<Figure>, PlotError> {
-    let note = if a.test_double || b.test_double {
-        TEST_DOUBLE_NOTE
-    } else {
-        ""
-    };
-    let mut figs = Vec::new();
-    for (ha, hb) in a.histograms.iter().zip(&b.histograms) {
-        let Some(d) = Field::success_percent(hb).minus(&Field::success_percent(ha)) else {
-            continue;
-        };
-        let stem = out.join(format!("difference-{}x{}", ha.n_eps, ha.n_pa));
-        let title = format!(
-            "Success, {} minus {}, {}x{} bins",
-            labels.1, labels.0, ha.n_eps, ha.n_pa
-        );
-        let p = heatmap(&stem, &d, MapKind::DifferencePoints, &title, note)?;
-        figs.push(Figure {
-            png: p[0].clone(),
-            caption: format!(
-                "Success-rate difference (percentage points) {} minus {}, same samples, {}x{} bins.",
-                labels.1, labels.0, ha.n_eps, ha.n_pa
-            ),
-        });
-    }
-    Ok(figs)
 }
 
 /// Flies `(P_A, eps)` pairs (sample 0 of `seed`) with `factory`'s settings,
