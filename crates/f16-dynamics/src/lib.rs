@@ -107,6 +107,7 @@
 
 pub mod aero;
 pub mod atmosphere;
+mod display;
 pub mod engine;
 mod envelope;
 mod error;
@@ -120,6 +121,7 @@ mod trim;
 pub use nalgebra;
 
 pub use aero::{AeroInputs, AeroModel, TableSet};
+pub use display::Compact;
 pub use envelope::{Envelope, EnvelopeViolation};
 pub use error::ParameterError;
 pub use linearize::{LinearModel, LinearizeSettings, OutputOptions, linearize};
