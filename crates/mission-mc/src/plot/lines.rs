@@ -41,8 +41,11 @@ fn success_point(r: &CommRow) -> Option<(f64, f64, f64, f64)> {
 }
 
 /// A point of `r` on the time panel: `(P_comm, mean, mean -/+ z sd / sqrt(k))`
-/// over the `k` successful runs (the band collapses below two).
+/// over the `k` successful runs, if there are at least [`MIN_POINT_RUNS`].
 fn time_point(r: &CommRow) -> Option<(f64, f64, f64, f64)> {
+    if r.successes < MIN_POINT_RUNS {
+        return None;
+    }
     let mean = r.time_mean_s?;
     #[allow(clippy::cast_precision_loss, reason = "counts below 2^53")]
     let half = r
@@ -136,7 +139,8 @@ fn time_range(rows: &[CommRow]) -> (f64, f64) {
 /// The communicability plots: success rate (%) with its Wilson 95 % band
 /// and mean completion time (s) with its normal 95 % band
 /// (`mean -/+ 1.96 sd / sqrt(k)` over the `k` successful runs) against
-/// `P_comm`, one line per latency interval (points of at least 5 runs),
+/// `P_comm`, one line per latency interval (points of at least 5 runs, 5
+/// successful ones for the times),
 /// into `stem.png/.svg`.
 ///
 /// # Errors

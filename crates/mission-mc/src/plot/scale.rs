@@ -70,7 +70,9 @@ pub(super) fn colour(kind: MapKind, t: f64) -> RGBColor {
 pub(super) fn default_levels(kind: MapKind, range: (f64, f64)) -> Vec<f64> {
     match kind {
         MapKind::SuccessPercent => vec![50.0, 80.0, 90.0, 95.0, 99.0],
-        MapKind::CompletionTime | MapKind::WidthPoints => {
+        // An interval width's contours would only trace its noise.
+        MapKind::WidthPoints => Vec::new(),
+        MapKind::CompletionTime => {
             let step = nice_step((range.1 - range.0) / 5.0);
             let mut v = Vec::new();
             let mut x = (range.0 / step).ceil() * step;

@@ -233,8 +233,8 @@ pub fn envelope_figures(
     figs.push(Figure {
         png: p[0].clone(),
         caption: format!(
-            "Success rate (Wilson 95% bands) and completion time (95% bands of the mean) against P_comm (tau_msg = {:.4} s) per {comm_eps_interval_s:.2} s latency interval; points of 5 runs or more.",
-            report.tau_msg_s
+            "Success rate (Wilson 95% bands) and completion time (95% bands of the mean) against P_comm (tau_msg = {:.4} s, bins of {:.2}) per {comm_eps_interval_s:.2} s latency interval; points of 5 runs (5 successful runs for the times) or more.",
+            report.tau_msg_s, report.communicability_bin_width
         ),
     });
     let p = latency_limit_plot(
