@@ -105,22 +105,13 @@ impl Mission {
     /// ft/s, percent).
     #[getter]
     fn initial_state(&self) -> std::collections::BTreeMap<&'static str, f64> {
-        const NAMES: [&str; 13] = [
-            "vt_ft_s",
-            "alpha_rad",
-            "beta_rad",
-            "phi_rad",
-            "theta_rad",
-            "psi_rad",
-            "p_rad_s",
-            "q_rad_s",
-            "r_rad_s",
-            "north_ft",
-            "east_ft",
-            "altitude_ft",
-            "power",
-        ];
-        NAMES.into_iter().zip(self.inner.initial_state).collect()
+        // The state columns of the trajectory table, so the names are the same.
+        let names = &mission_mc::flight::TRAJECTORY_COLUMNS[1..14];
+        names
+            .iter()
+            .copied()
+            .zip(self.inner.initial_state)
+            .collect()
     }
 
     fn __repr__(&self) -> String {
