@@ -301,7 +301,7 @@ impl WaypointAutopilot {
     pub fn heading_command_rad(w: &Waypoint, x: &StateVector) -> f64 {
         let de = w.east_ft - x[idx::EAST];
         let dn = w.north_ft - x[idx::NORTH];
-        wrap_to_pi(PI / 2.0 - dn.atan2(de))
+        wrap_to_pi(PI / 2.0 - f16_dynamics::math::atan2(dn, de))
     }
 
     /// The bank command (rad) that tracks heading `psi_cmd`.

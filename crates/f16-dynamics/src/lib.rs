@@ -112,6 +112,7 @@ pub mod engine;
 mod envelope;
 mod error;
 pub mod linearize;
+pub mod math;
 mod model;
 mod state;
 mod trim;

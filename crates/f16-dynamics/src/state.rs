@@ -104,16 +104,24 @@ pub struct StateTrig {
 }
 
 impl StateTrig {
-    /// The sines and cosines of state `x`'s angles, by [`f64::sin_cos`]
-    /// (bit-identical to `sin` and `cos` of each angle).
+    /// The sines and cosines of state `x`'s angles, by
+    /// [`crate::math::sin_cos`] (within 1 ulp of the correctly rounded
+    /// values, and the same bits on every machine).
     #[inline]
     #[must_use]
     pub fn new(x: &StateVector) -> Self {
-        let (sin_alpha, cos_alpha) = x[idx::ALPHA].sin_cos();
-        let (sin_beta, cos_beta) = x[idx::BETA].sin_cos();
-        let (sin_phi, cos_phi) = x[idx::PHI].sin_cos();
-        let (sin_theta, cos_theta) = x[idx::THETA].sin_cos();
-        let (sin_psi, cos_psi) = x[idx::PSI].sin_cos();
+        let angles = [
+            x[idx::ALPHA],
+            x[idx::BETA],
+            x[idx::PHI],
+            x[idx::THETA],
+            x[idx::PSI],
+        ];
+        // The five angles in one pass of SIMD instructions (the widest the
+        // CPU has, chosen at run time); each lane is `math::sin_cos`'s bits.
+        let (s, c) = pulp::Arch::new().dispatch(|| crate::math::sin_cos_lanes(&angles));
+        let [sin_alpha, sin_beta, sin_phi, sin_theta, sin_psi] = s;
+        let [cos_alpha, cos_beta, cos_phi, cos_theta, cos_psi] = c;
         Self {
             sin_alpha,
             cos_alpha,

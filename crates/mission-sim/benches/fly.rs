@@ -1,5 +1,5 @@
 //! Simulator throughput on one thread (missions/s), with the converged
-//! default settings (Dormand-Prince, rtol = atol = 2e-9, exact capture
+//! default settings (Dormand-Prince, rtol = atol = 3e-9, exact capture
 //! location):
 //!
 //! - `fly/aerobench-waypoint`: the benchmark's mission on board, perfect

@@ -33,17 +33,22 @@ pub enum Method {
     },
 }
 
+/// The default Dormand-Prince `rtol = atol` (see [`Method::default`]).
+pub const DEFAULT_TOL: f64 = 3e-9;
+
 impl Default for Method {
-    /// Dormand-Prince with `rtol = 2e-9`, `atol = 2e-9`, `h_max_s = 0.5`:
-    /// the loosest tolerance at which the accuracy audit of the paper's
-    /// configuration passes (`sweep-audit audit`: on 1,000 `paper-s1`
-    /// samples a tenfold tighter tolerance changes no outcome and no
-    /// completion time by 1 ms; at 1e-8 two of 54 completions moved by
-    /// 10.7 and 1.2 ms).
+    /// Dormand-Prince with `rtol = atol =` [`DEFAULT_TOL`] (3e-9) and
+    /// `h_max_s = 0.5`: the loosest tolerance at which the accuracy audit
+    /// of the paper's configuration passes at every tolerance tried at and
+    /// below it (`sweep-audit audit`, 1,000 `paper-s1` samples against a
+    /// tenfold tighter tolerance, seeds 0 and 1: no outcome changes, the
+    /// worst completion moves 0.36 ms; at 4e-9 one outcome flips, a run
+    /// that reaches the alpha limit at 89.8 s when converged;
+    /// `docs/performance.md` has the table).
     fn default() -> Self {
         Self::Dopri5 {
-            rtol: 2e-9,
-            atol: 2e-9,
+            rtol: DEFAULT_TOL,
+            atol: DEFAULT_TOL,
             h_max_s: 0.5,
         }
     }

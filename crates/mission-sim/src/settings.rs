@@ -254,7 +254,7 @@ pub struct SimSettings {
     /// How the station runs. By default, this is [`Station::Continuous`].
     pub station: Station,
     /// The integrator. By default, this is [`Method::default`]
-    /// (Dormand-Prince, `rtol = atol = 2e-9`).
+    /// (Dormand-Prince, `rtol = atol = 3e-9`).
     pub method: Method,
     /// Capture detection. By default, this is [`CaptureCheck::Exact`].
     pub capture: CaptureCheck,

@@ -112,10 +112,10 @@ pub(crate) struct SimArgs {
     /// --h-max; default) or rk4 (fixed step --rk4-step).
     #[arg(long, value_parser = named(IntegratorKind::from_name, IntegratorKind::NAMES))]
     pub(crate) integrator: Option<IntegratorKind>,
-    /// Dormand-Prince relative tolerance, in [1e-14, 0.1] (default 2e-9).
+    /// Dormand-Prince relative tolerance, in [1e-14, 0.1] (default 3e-9).
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) rtol: Option<f64>,
-    /// Dormand-Prince absolute tolerance, in [1e-14, 0.1] (default 2e-9).
+    /// Dormand-Prince absolute tolerance, in [1e-14, 0.1] (default 3e-9).
     #[arg(long, allow_hyphen_values = true)]
     pub(crate) atol: Option<f64>,
     /// Dormand-Prince largest step in s, in (0, 10] (default 0.5).

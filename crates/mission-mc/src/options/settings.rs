@@ -2,7 +2,7 @@
 //! the base, each checked, with the integrator, capture rule, station and
 //! link family built from the options that configure them.
 
-use mission_sim::integrate::Method;
+use mission_sim::integrate::{DEFAULT_TOL, Method};
 use mission_sim::{CaptureCheck, Jitter, SampledStation, SimError, SimSettings, Station};
 use rcp_metrics::{LinkFamily, Rate};
 
@@ -120,7 +120,7 @@ impl SimOptions {
                     atol,
                     h_max_s,
                 } => (rtol, atol, h_max_s),
-                Method::Rk4 { .. } => (2e-9, 2e-9, 0.5),
+                Method::Rk4 { .. } => (DEFAULT_TOL, DEFAULT_TOL, 0.5),
             },
         };
         Ok(Method::Dopri5 {

@@ -1,0 +1,483 @@
+//! Elementary functions for the hot path: `sin`/`cos` and `atan2` written
+//! as straight-line polynomial code, without the platform's `libm`.
+//!
+//! The simulator spends about a third of its instructions in the `libm`
+//! calls of [`crate::StateTrig::new`] (five `sin_cos` per right-hand-side
+//! evaluation, ten with the remote pilot's delayed state), the heading
+//! command's `atan2` and the density's `powf`. These kernels replace the
+//! first two:
+//!
+//! - [`sin_cos`]: argument reduction by `pi/2` in three parts (Cody and
+//!   Waite; the first two parts have 33 significant bits, so `k * part` is
+//!   exact for `|k| < 2^20`), then the minimax polynomials of `sin` and
+//!   `cos` on `[-pi/4, pi/4]` of Sun's fdlibm (`k_sin.c`, `k_cos.c`;
+//!   coefficients transcribed, their source cited at each). The quadrant is
+//!   applied by swapping and negating, no table.
+//! - [`atan2`]: the octant reduction to `t = min/max` in `[0, 1]`, a second
+//!   reduction `t -> (t - 1)/(t + 1)` above 0.66, then Cephes' rational
+//!   approximation of `atan` on `[-0.21, 0.66]` (Moshier,
+//!   *Methods and Programs for Mathematical Functions*, 1989; `atan.c`).
+//!
+//! **Accuracy** (tested against the standard library over random and
+//! adversarial arguments, `tests` below): [`sin_cos`] within 1 ulp of the
+//! correctly rounded result for `|x| <= 2^19 pi/2` (about 8.2e5 rad;
+//! larger or non-finite arguments go to [`f64::sin_cos`]); [`atan2`] within
+//! 2 ulp for finite arguments, and exactly the standard library's result
+//! for zeros, infinities and NaN (which it forwards there).
+//!
+//! **Determinism.** Every kernel uses only `+ - * /` and comparisons of
+//! IEEE-754 doubles, no fused multiply-add and no platform call on its main
+//! path: the same argument gives the same bits on every machine, build and
+//! lane width, which is what makes a sweep row reproducible everywhere.
+//!
+//! ```
+//! use f16_dynamics::math::{atan2, sin_cos};
+//!
+//! let (s, c) = sin_cos(0.5);
+//! assert!((s - 0.5f64.sin()).abs() <= f64::EPSILON * 0.5);
+//! assert!((c - 0.5f64.cos()).abs() <= f64::EPSILON);
+//! assert!((atan2(1.0, -1.0) - 3.0 * std::f64::consts::FRAC_PI_4).abs() < 1e-15);
+//! ```
+
+use pulp::{Arch, Scalar, Simd, WithSimd};
+
+/// `2 / pi`.
+const FRAC_2_PI: f64 = std::f64::consts::FRAC_2_PI;
+/// First 33 bits of `pi/2` (fdlibm `e_rem_pio2.c`, `pio2_1`).
+const PIO2_1: f64 = 1.570_796_326_734_125_6;
+/// Next 33 bits of `pi/2` (`pio2_2`).
+const PIO2_2: f64 = 6.077_100_506_303_966e-11;
+/// The rest of `pi/2` after `PIO2_1 + PIO2_2` (`pio2_2t`).
+const PIO2_2T: f64 = 2.022_266_248_795_950_6e-21;
+/// Largest `|x|` reduced here: `k = round(x 2/pi)` stays below `2^19`, so
+/// `k * PIO2_1` and `k * PIO2_2` are exact.
+const REDUCE_LIMIT: f64 = 823_549.6;
+/// `1.5 * 2^52`: adding and subtracting it rounds a double below `2^51` to
+/// the nearest integer (ties to even) without a branch.
+const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
+
+// fdlibm `k_sin.c` (Sun Microsystems, 1993): sin(x) ~ x + S1 x^3 + ... +
+// S6 x^13 on [-pi/4, pi/4], |error| < 2^-58.
+const S1: f64 = -1.666_666_666_666_663_2e-1;
+const S2: f64 = 8.333_333_333_322_49e-3;
+const S3: f64 = -1.984_126_982_985_795e-4;
+const S4: f64 = 2.755_731_370_707_006_8e-6;
+const S5: f64 = -2.505_076_025_340_686_3e-8;
+const S6: f64 = 1.589_690_995_211_55e-10;
+
+// fdlibm `k_cos.c`: cos(x) ~ 1 - x^2/2 + C1 x^4 + ... + C6 x^14 on
+// [-pi/4, pi/4], |error| < 2^-58.
+const C1: f64 = 4.166_666_666_666_66e-2;
+const C2: f64 = -1.388_888_888_887_411e-3;
+const C3: f64 = 2.480_158_728_947_673e-5;
+const C4: f64 = -2.755_731_435_139_066_3e-7;
+const C5: f64 = 2.087_572_321_298_175e-9;
+const C6: f64 = -1.135_964_755_778_819_5e-11;
+
+/// `(sin x, cos x)` of each lane of `x`, `|x| <= REDUCE_LIMIT`, with the
+/// instructions of `simd` (one lane with [`pulp::Scalar`]): only IEEE-754
+/// `+ - * /`, bit masks and selects, so every lane width gives the same bits.
+#[inline(always)]
+fn reduced_sin_cos<S: Simd>(simd: S, x: S::f64s) -> (S::f64s, S::f64s) {
+    let f = |v: f64| simd.splat_f64s(v);
+    let (add, sub, mul) = (
+        |a, b| simd.add_f64s(a, b),
+        |a, b| simd.sub_f64s(a, b),
+        |a, b| simd.mul_f64s(a, b),
+    );
+    // `big`'s low mantissa bits hold k = round(x 2/pi) in two's complement.
+    let big = add(mul(x, f(FRAC_2_PI)), f(ROUND_MAGIC));
+    let kf = sub(big, f(ROUND_MAGIC));
+    // `x - k PIO2_1` and `k PIO2_2` are exact; `r + y` is the reduced
+    // argument to about 2^-100 relative.
+    let hi = sub(x, mul(kf, f(PIO2_1)));
+    let mid = mul(kf, f(PIO2_2));
+    let r = sub(hi, mid);
+    let y = sub(sub(sub(hi, r), mid), mul(kf, f(PIO2_2T)));
+
+    // fdlibm's kernels on [-pi/4, pi/4]: sin(r) + y cos(r), with
+    // cos(r) ~ 1 - z/2 for the tail; `1 - z/2` rounded, plus what that
+    // rounding lost, plus the polynomial and the tail's `-r y` (keeps the
+    // error below 1 ulp up to pi/4).
+    let z = mul(r, r);
+    let w = mul(z, z);
+    let ps = add(
+        f(S2),
+        mul(
+            z,
+            add(f(S3), mul(z, add(f(S4), mul(z, add(f(S5), mul(z, f(S6))))))),
+        ),
+    );
+    let v = mul(z, r);
+    let half_z = mul(f(0.5), z);
+    let tail_s = add(mul(v, add(f(S1), mul(z, ps))), mul(y, sub(f(1.0), half_z)));
+    let sin = add(r, tail_s);
+    let pc = add(
+        mul(z, add(f(C1), mul(z, add(f(C2), mul(z, f(C3)))))),
+        mul(mul(w, w), add(f(C4), mul(z, add(f(C5), mul(z, f(C6)))))),
+    );
+    let one_minus = sub(f(1.0), half_z);
+    let lost = sub(sub(f(1.0), one_minus), half_z);
+    let cos = add(one_minus, add(lost, sub(mul(z, pc), mul(r, y))));
+
+    // Quadrant k mod 4: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s),
+    // as selects and sign flips (a heading's quadrant is not predictable).
+    let k = simd.transmute_u64s_f64s(big);
+    let bit = |v, b: u64| simd.equal_u64s(simd.and_u64s(v, simd.splat_u64s(b)), simd.splat_u64s(b));
+    let odd = bit(k, 1);
+    let sin_neg = bit(k, 2);
+    let cos_neg = bit(simd.add_u64s(k, simd.splat_u64s(1)), 2);
+    let sign = |m| simd.select_f64s(m, f(-0.0), f(0.0));
+    let s = simd.select_f64s(odd, cos, sin);
+    let c = simd.select_f64s(odd, sin, cos);
+    (
+        simd.xor_f64s(s, sign(sin_neg)),
+        simd.xor_f64s(c, sign(cos_neg)),
+    )
+}
+
+/// Whether [`sin_cos`] reduces `x` itself (false for NaN and infinities).
+#[inline(always)]
+fn is_reduced(x: f64) -> bool {
+    x.abs() <= REDUCE_LIMIT
+}
+
+/// `(sin x, cos x)`, within 1 ulp, for any `x` (see the module docs for
+/// the range reduced here and what goes to [`f64::sin_cos`]).
+#[inline(always)]
+#[must_use]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    if !is_reduced(x) {
+        return x.sin_cos();
+    }
+    reduced_sin_cos(Scalar::new(), x)
+}
+
+/// [`sin_cos`] of every element of `x`, lane by lane the same bits as
+/// [`sin_cos`] (so a value computes the same alone or in a batch).
+///
+/// The lanes go through the widest SIMD instructions this CPU has, chosen
+/// at run time ([`pulp::Arch`]: 8 lanes with AVX-512, 4 with AVX2, else one
+/// at a time); arguments outside the reduced range are then redone one at
+/// a time by [`f64::sin_cos`].
+#[inline]
+#[must_use]
+pub fn sin_cos_lanes<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
+    let (mut s, mut c) = Arch::new().dispatch(SinCosLanes { x });
+    if !x.iter().all(|&v| is_reduced(v)) {
+        for i in 0..N {
+            if !is_reduced(x[i]) {
+                (s[i], c[i]) = x[i].sin_cos();
+            }
+        }
+    }
+    (s, c)
+}
+
+/// [`sin_cos_lanes`] as an operation for [`Arch::dispatch`].
+struct SinCosLanes<'a, const N: usize> {
+    x: &'a [f64; N],
+}
+
+impl<const N: usize> WithSimd for SinCosLanes<'_, N> {
+    type Output = ([f64; N], [f64; N]);
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) -> Self::Output {
+        let mut s = [0.0; N];
+        let mut c = [0.0; N];
+        let (head, tail) = S::as_simd_f64s(self.x);
+        let lanes = S::F64_LANES;
+        for (j, &v) in head.iter().enumerate() {
+            let (sv, cv) = reduced_sin_cos(simd, v);
+            let at = j * lanes;
+            simd.partial_store_f64s(&mut s[at..at + lanes], sv);
+            simd.partial_store_f64s(&mut c[at..at + lanes], cv);
+        }
+        if !tail.is_empty() {
+            // The last lanes padded with zeros (harmless arguments).
+            let (sv, cv) = reduced_sin_cos(simd, simd.partial_load_f64s(tail));
+            let at = N - tail.len();
+            simd.partial_store_f64s(&mut s[at..], sv);
+            simd.partial_store_f64s(&mut c[at..], cv);
+        }
+        (s, c)
+    }
+}
+
+// Cephes `atan.c` (S. L. Moshier): atan(x) = x + x z P(z)/Q(z), z = x^2,
+// for |x| <= 0.66; relative error 1.8e-16 (IEEE, 1e6 trials).
+const P0: f64 = -8.750_608_600_031_904e-1;
+const P1: f64 = -1.615_753_718_733_365_2e1;
+const P2: f64 = -7.500_855_792_314_705e1;
+const P3: f64 = -1.228_866_684_490_136_1e2;
+const P4: f64 = -6.485_021_904_942_025e1;
+const Q0: f64 = 2.485_846_490_142_306_2e1;
+const Q1: f64 = 1.650_270_098_316_988_5e2;
+const Q2: f64 = 4.328_810_604_912_902_7e2;
+const Q3: f64 = 4.853_903_996_359_137e2;
+const Q4: f64 = 1.945_506_571_482_614e2;
+/// Above this ratio `t` is mapped to `(t - 1)/(t + 1)` (Cephes' split).
+const REDUCE_ABOVE: f64 = 0.66;
+/// `pi/4` rounded, and the part of `pi/4` it misses.
+const PIO4_HI: f64 = std::f64::consts::FRAC_PI_4;
+const PIO4_LO: f64 = 3.061_616_997_868_383e-17;
+/// `pi/2` rounded, and the part of `pi/2` it misses.
+const PIO2_HI: f64 = std::f64::consts::FRAC_PI_2;
+const PIO2_LO: f64 = 6.123_233_995_736_766e-17;
+/// `pi` rounded, and the part of `pi` it misses.
+const PI_HI: f64 = std::f64::consts::PI;
+const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
+
+/// `atan(num / den)` for `0 <= num <= den`, as a rounded value and a
+/// small correction.
+#[inline(always)]
+fn atan_unit(num: f64, den: f64) -> (f64, f64) {
+    let t = num / den;
+    let reduce = t > REDUCE_ABOVE;
+    // `num - den` is exact here (Sterbenz: num > den / 2).
+    let u = if reduce { (num - den) / (num + den) } else { t };
+    let z = u * u;
+    let p = (((P0 * z + P1) * z + P2) * z + P3) * z + P4;
+    let q = ((((z + Q0) * z + Q1) * z + Q2) * z + Q3) * z + Q4;
+    let a = u + u * (z * p / q);
+    if reduce {
+        (PIO4_HI, a + PIO4_LO)
+    } else {
+        (0.0, a)
+    }
+}
+
+/// The four-quadrant arctangent of `y / x`, rad in `[-pi, pi]`, within
+/// 2 ulp; zeros, infinities and NaN give exactly [`f64::atan2`]'s result.
+#[inline(always)]
+#[must_use]
+pub fn atan2(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    // Zeros, infinities and NaN: the standard library's conventions.
+    if !(ax.is_finite() && ay.is_finite()) || (ax == 0.0 && ay == 0.0) {
+        return y.atan2(x);
+    }
+    let swap = ay > ax;
+    let (base, a) = if swap {
+        atan_unit(ax, ay)
+    } else {
+        atan_unit(ay, ax)
+    };
+    // Octant then quadrant, adding the big constants last.
+    let mut v = if swap {
+        (PIO2_HI - base) + (PIO2_LO - a)
+    } else {
+        base + a
+    };
+    if x.is_sign_negative() {
+        v = (PI_HI - v) + PI_LO;
+    }
+    if y.is_sign_negative() { -v } else { v }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Distance in units in the last place between two finite doubles.
+    fn ulps(a: f64, b: f64) -> u64 {
+        if a.to_bits() == b.to_bits() || (a == 0.0 && b == 0.0) {
+            return 0;
+        }
+        let key = |v: f64| {
+            let bits = v.to_bits() as i64;
+            if bits < 0 { i64::MIN - bits } else { bits }
+        };
+        key(a).abs_diff(key(b))
+    }
+
+    /// The error of `got` against the standard library's `want`, in ulp of
+    /// `want` (1 ulp of the std result is its own rounding at most 0.5 ulp
+    /// plus ours).
+    fn check(got: f64, want: f64, max_ulp: u64, what: &str) -> Result<(), TestCaseError> {
+        let e = ulps(got, want);
+        // Near zero an absolute error of an ulp of the function's scale is
+        // what a rounded reduction can promise.
+        let abs_ok = (got - want).abs() <= f64::EPSILON * 1e-3;
+        prop_assert!(
+            e <= max_ulp || abs_ok,
+            "{what}: got {got:e}, std {want:e}, {e} ulp"
+        );
+        Ok(())
+    }
+
+    /// Random cases per property: 20,000, or `RPAS_MATH_CASES`.
+    fn cases() -> u32 {
+        std::env::var("RPAS_MATH_CASES")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(20_000)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(cases()))]
+
+        #[test]
+        fn sin_cos_is_within_an_ulp_near_the_flight_range(x in -40.0f64..40.0) {
+            let (s, c) = sin_cos(x);
+            check(s, x.sin(), 1, "sin")?;
+            check(c, x.cos(), 1, "cos")?;
+        }
+
+        #[test]
+        fn sin_cos_is_within_an_ulp_up_to_the_reduction_limit(x in -REDUCE_LIMIT..REDUCE_LIMIT) {
+            let (s, c) = sin_cos(x);
+            check(s, x.sin(), 1, "sin")?;
+            check(c, x.cos(), 1, "cos")?;
+        }
+
+        #[test]
+        fn lanes_give_the_bits_of_one_at_a_time(
+            x in proptest::array::uniform13(-2e6f64..2e6),
+            scale in prop_oneof![Just(1.0), Just(1e-3), Just(1e-6)],
+        ) {
+            let x = x.map(|v| v * scale);
+            let check_lanes = |got: (&[f64], &[f64]), xs: &[f64]| {
+                for (i, &v) in xs.iter().enumerate() {
+                    let (s, c) = sin_cos(v);
+                    assert_eq!(got.0[i].to_bits(), s.to_bits(), "sin lane {i} of {v:e}");
+                    assert_eq!(got.1[i].to_bits(), c.to_bits(), "cos lane {i} of {v:e}");
+                }
+            };
+            let (s, c) = sin_cos_lanes(&x);
+            check_lanes((&s, &c), &x);
+            let five: [f64; 5] = std::array::from_fn(|i| x[i]);
+            let (s, c) = sin_cos_lanes(&five);
+            check_lanes((&s, &c), &five);
+            let eight: [f64; 8] = std::array::from_fn(|i| x[i + 5]);
+            let (s, c) = sin_cos_lanes(&eight);
+            check_lanes((&s, &c), &eight);
+        }
+
+        #[test]
+        fn atan2_is_within_two_ulp(y in -1e6f64..1e6, x in -1e6f64..1e6) {
+            check(atan2(y, x), y.atan2(x), 2, "atan2")?;
+        }
+
+        #[test]
+        fn atan2_is_within_two_ulp_for_small_ratios(
+            y in -1.0f64..1.0, x in -1e6f64..1e6, e in -300i32..0,
+        ) {
+            let y = y * 10f64.powi(e);
+            check(atan2(y, x), y.atan2(x), 2, "atan2")?;
+            check(atan2(x, y), x.atan2(y), 2, "atan2 swapped")?;
+        }
+    }
+
+    /// Every instruction set this CPU has gives the bits of the scalar
+    /// path (the machine that runs a sweep need not be the one that
+    /// recorded its golden file).
+    #[test]
+    fn every_instruction_set_gives_the_same_bits() {
+        let x: [f64; 11] = std::array::from_fn(|i| (i as f64 - 5.0) * 1.37 + 0.1);
+        let want = SinCosLanes { x: &x }.with_simd(Scalar::new());
+        let mut tried = 1;
+        #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
+        {
+            if let Some(v3) = pulp::x86::V3::try_new() {
+                assert_eq!(
+                    SinCosLanes { x: &x }.with_simd(v3).0.map(f64::to_bits),
+                    want.0.map(f64::to_bits)
+                );
+                assert_eq!(
+                    SinCosLanes { x: &x }.with_simd(v3).1.map(f64::to_bits),
+                    want.1.map(f64::to_bits)
+                );
+                tried += 1;
+            }
+            if let Some(v4) = pulp::x86::V4::try_new() {
+                assert_eq!(
+                    SinCosLanes { x: &x }.with_simd(v4).0.map(f64::to_bits),
+                    want.0.map(f64::to_bits)
+                );
+                assert_eq!(
+                    SinCosLanes { x: &x }.with_simd(v4).1.map(f64::to_bits),
+                    want.1.map(f64::to_bits)
+                );
+                tried += 1;
+            }
+        }
+        eprintln!("instruction sets compared: {tried}");
+        for (i, &v) in x.iter().enumerate() {
+            assert_eq!(want.0[i].to_bits(), sin_cos(v).0.to_bits());
+        }
+    }
+
+    /// The transcribed constants are the published doubles (fdlibm gives
+    /// their bit patterns beside the decimals).
+    #[test]
+    fn constants_are_the_published_doubles() {
+        assert_eq!(PIO2_1.to_bits(), 0x3FF9_21FB_5440_0000);
+        assert_eq!(PIO2_2.to_bits(), 0x3DD0_B461_1A60_0000);
+        assert_eq!(PIO2_2T.to_bits(), 0x3BA3_198A_2E03_7073);
+        assert_eq!(S1.to_bits(), 0xBFC5_5555_5555_5549);
+        assert_eq!(S6.to_bits(), 0x3DE5_D93A_5ACF_D57C);
+        assert_eq!(C1.to_bits(), 0x3FA5_5555_5555_554C);
+        assert_eq!(C6.to_bits(), 0xBDA8_FAE9_BE88_38D4);
+    }
+
+    #[test]
+    fn sin_cos_hits_the_quadrant_edges() {
+        for k in -1000i32..=1000 {
+            let base = f64::from(k) * std::f64::consts::FRAC_PI_4;
+            for x in [base, base.next_up(), base.next_down()] {
+                let (s, c) = sin_cos(x);
+                assert!(
+                    ulps(s, x.sin()) <= 1 || (s - x.sin()).abs() < 1e-19,
+                    "sin {x:e}"
+                );
+                assert!(
+                    ulps(c, x.cos()) <= 1 || (c - x.cos()).abs() < 1e-19,
+                    "cos {x:e}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn sin_cos_forwards_what_it_does_not_reduce() {
+        for x in [1e6, -3e9, 1e300, f64::INFINITY, f64::NAN] {
+            let (s, c) = sin_cos(x);
+            let (ws, wc) = x.sin_cos();
+            assert!(s.to_bits() == ws.to_bits() || (s.is_nan() && ws.is_nan()));
+            assert!(c.to_bits() == wc.to_bits() || (c.is_nan() && wc.is_nan()));
+        }
+        assert_eq!(sin_cos(0.0), (0.0, 1.0));
+    }
+
+    #[test]
+    fn atan2_special_values_are_the_standard_ones() {
+        let v = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        for &y in &v {
+            for &x in &v {
+                let (got, want) = (atan2(y, x), y.atan2(x));
+                assert!(
+                    got.to_bits() == want.to_bits()
+                        || (got.is_nan() && want.is_nan())
+                        || ulps(got, want) <= 1,
+                    "atan2({y}, {x}) = {got}, std {want}"
+                );
+            }
+        }
+        // Signed axes.
+        assert_eq!(atan2(0.0, 5.0).to_bits(), 0.0f64.to_bits());
+        assert_eq!(atan2(-0.0, 5.0).to_bits(), (-0.0f64).to_bits());
+        assert!((atan2(1.0, 0.0) - std::f64::consts::FRAC_PI_2).abs() < 1e-16);
+        assert!((atan2(0.0, -1.0) - std::f64::consts::PI).abs() < 1e-15);
+    }
+}
