@@ -377,36 +377,24 @@ mod tests {
     #[test]
     fn every_instruction_set_gives_the_same_bits() {
         let x: [f64; 11] = std::array::from_fn(|i| (i as f64 - 5.0) * 1.37 + 0.1);
-        let want = SinCosLanes { x: &x }.with_simd(Scalar::new());
+        let bits = |(s, c): ([f64; 11], [f64; 11])| (s.map(f64::to_bits), c.map(f64::to_bits));
+        let want = bits(SinCosLanes { x: &x }.with_simd(Scalar::new()));
         let mut tried = 1;
         #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
         {
             if let Some(v3) = pulp::x86::V3::try_new() {
-                assert_eq!(
-                    SinCosLanes { x: &x }.with_simd(v3).0.map(f64::to_bits),
-                    want.0.map(f64::to_bits)
-                );
-                assert_eq!(
-                    SinCosLanes { x: &x }.with_simd(v3).1.map(f64::to_bits),
-                    want.1.map(f64::to_bits)
-                );
+                assert_eq!(bits(SinCosLanes { x: &x }.with_simd(v3)), want, "AVX2");
                 tried += 1;
             }
             if let Some(v4) = pulp::x86::V4::try_new() {
-                assert_eq!(
-                    SinCosLanes { x: &x }.with_simd(v4).0.map(f64::to_bits),
-                    want.0.map(f64::to_bits)
-                );
-                assert_eq!(
-                    SinCosLanes { x: &x }.with_simd(v4).1.map(f64::to_bits),
-                    want.1.map(f64::to_bits)
-                );
+                assert_eq!(bits(SinCosLanes { x: &x }.with_simd(v4)), want, "AVX-512");
                 tried += 1;
             }
         }
         eprintln!("instruction sets compared: {tried}");
         for (i, &v) in x.iter().enumerate() {
-            assert_eq!(want.0[i].to_bits(), sin_cos(v).0.to_bits());
+            assert_eq!(want.0[i], sin_cos(v).0.to_bits());
+            assert_eq!(want.1[i], sin_cos(v).1.to_bits());
         }
     }
 

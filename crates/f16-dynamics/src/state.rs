@@ -119,7 +119,7 @@ impl StateTrig {
         ];
         // The five angles in one pass of SIMD instructions (the widest the
         // CPU has, chosen at run time); each lane is `math::sin_cos`'s bits.
-        let (s, c) = pulp::Arch::new().dispatch(|| crate::math::sin_cos_lanes(&angles));
+        let (s, c) = crate::math::sin_cos_lanes(&angles);
         let [sin_alpha, sin_beta, sin_phi, sin_theta, sin_psi] = s;
         let [cos_alpha, cos_beta, cos_phi, cos_theta, cos_psi] = c;
         Self {
