@@ -14,12 +14,17 @@
 //!   autopilot (the `f16-control` crate).
 //! - [`sim`]: missions and the simulator with the link in the loop (the
 //!   `mission-sim` crate).
-//! - [`sweep`]: Monte Carlo sweeps, envelopes, figures and reports (the
-//!   `mission-mc` crate).
+//! - [`sweep`]: Monte Carlo sweeps: designs, the resumable sharded
+//!   driver, the Parquet store (the `mission-sweep` crate).
+//! - [`analysis`]: envelopes with Wilson intervals and the fitted success
+//!   surface (the `mission-analysis` crate).
+//! - [`report`]: figures and the HTML report (the `mission-report` crate).
 
 pub use commlink as link;
 pub use f16_control as control;
 pub use f16_dynamics as f16;
-pub use mission_mc as sweep;
+pub use mission_analysis as analysis;
+pub use mission_report as report;
 pub use mission_sim as sim;
+pub use mission_sweep as sweep;
 pub use rcp_metrics as rcp;

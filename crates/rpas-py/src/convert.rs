@@ -4,8 +4,8 @@
 
 use arrow_array::RecordBatch;
 use arrow_pyarrow::{IntoPyArrow, Table};
-use mission_mc::options::{OptionValue, SimOptions, Style};
 use mission_sim::Mission;
+use mission_sweep::options::{OptionValue, SimOptions, Style};
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
@@ -88,7 +88,7 @@ pub(crate) fn options_of(settings: Option<&Bound<'_, PyDict>>) -> PyResult<SimOp
 
 /// A sweep error as a Python exception: a file-system failure is an
 /// `OSError`, anything else a `ValueError` with the driver's message.
-pub(crate) fn sweep_error(e: &mission_mc::sweep::SweepError) -> PyErr {
+pub(crate) fn sweep_error(e: &mission_sweep::SweepError) -> PyErr {
     let mut message = e.to_string();
     let mut source = std::error::Error::source(e);
     while let Some(s) = source {
@@ -96,7 +96,7 @@ pub(crate) fn sweep_error(e: &mission_mc::sweep::SweepError) -> PyErr {
         source = s.source();
     }
     match e {
-        mission_mc::sweep::SweepError::Io { .. } => PyOSError::new_err(message),
+        mission_sweep::SweepError::Io { .. } => PyOSError::new_err(message),
         _ => PyValueError::new_err(message),
     }
 }

@@ -1,10 +1,10 @@
 //! `rpas_c2.fly` and `rpas_c2.Flight`.
 
-use mission_mc::flight::{
+use mission_sim::SimSettings;
+use mission_sweep::flight::{
     FlightError, FlightRequest, flight_json, fly as fly_flight, trajectory_batch,
 };
-use mission_mc::options::Style;
-use mission_sim::SimSettings;
+use mission_sweep::options::Style;
 use pyo3::exceptions::PyAttributeError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

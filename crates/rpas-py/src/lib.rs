@@ -3,19 +3,19 @@
 //! crates as the `rpas` program (no second implementation).
 //!
 //! - `rcp(...)`: the closed-form RCP metrics, the dict of `rpas rcp --json`
-//!   ([`mission_mc::rcp`]).
+//!   ([`mission_sweep::rcp`]).
 //! - `missions()`, `Mission`: the presets and mission files, waypoints
 //!   editable ([`mission_sim::Mission`]).
 //! - `fly(...)` -> `Flight`: one flight, the fields of `rpas fly --json` and
-//!   its trajectory as a pyarrow `Table` ([`mission_mc::flight`]).
+//!   its trajectory as a pyarrow `Table` ([`mission_sweep::flight`]).
 //! - `sweep(...)`, `read_sweep(dir)`, `envelope(dir, bins)`: the real sweep
 //!   driver (the GIL released, Ctrl-C stops cleanly and leaves a resumable
 //!   directory), its rows and its histogram cells with Wilson bounds as
-//!   pyarrow `Table`s ([`mission_mc::sweep`], [`mission_mc::envelope`]).
+//!   pyarrow `Table`s ([`mission_sweep`], [`mission_analysis::envelope`]).
 //!
 //! Simulator settings are keyword arguments with the `rpas` flags' names
 //! (`autonomy="remote-autopilot"`, `lost_link="hold-last"`,
-//! `integrator="rk4"`, ...), parsed by [`mission_mc::options::SimOptions`].
+//! `integrator="rk4"`, ...), parsed by [`mission_sweep::options::SimOptions`].
 //! Bad input raises `ValueError` naming the argument and its range; nothing
 //! panics across the boundary. Tested from Python (`tests/`).
 

@@ -106,7 +106,7 @@ impl Mission {
     #[getter]
     fn initial_state(&self) -> std::collections::BTreeMap<&'static str, f64> {
         // The state columns of the trajectory table, so the names are the same.
-        let names = &mission_mc::flight::TRAJECTORY_COLUMNS[1..14];
+        let names = &mission_sweep::flight::TRAJECTORY_COLUMNS[1..14];
         names
             .iter()
             .copied()

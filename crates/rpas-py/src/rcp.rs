@@ -1,6 +1,6 @@
 //! `rpas_c2.rcp`: the closed-form RCP metrics of a Markov link.
 
-use mission_mc::rcp::{RcpQuery, RcpQueryError, rcp_json};
+use mission_sweep::rcp::{RcpQuery, RcpQueryError, rcp_json};
 use pyo3::prelude::*;
 use rcp_metrics::{Bitrate, BitratePreset, LinkFamily, Rate};
 

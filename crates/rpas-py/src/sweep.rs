@@ -6,9 +6,9 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
-use mission_mc::envelope::{Z_95, sweep_histogram};
-use mission_mc::options::{SimOptions, Style};
-use mission_mc::sweep::{
+use mission_analysis::envelope::{Z_95, sweep_histogram};
+use mission_sweep::options::{SimOptions, Style};
+use mission_sweep::{
     Design, Progress, SweepError, SweepSettings, UniformDesign, read_sweep as read_rows,
     rows_batch, run_sweep,
 };

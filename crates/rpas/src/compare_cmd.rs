@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use mission_mc::sweep::compare_sweeps;
+use mission_sweep::compare_sweeps;
 use serde_json::json;
 
 /// Flags of `rpas compare`.

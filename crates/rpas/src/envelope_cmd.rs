@@ -4,9 +4,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::Args;
-use mission_mc::envelope::{EnvelopeReport, EnvelopeSettings};
-use mission_mc::report::{self, Figure};
-use mission_mc::surface::SurfaceSettings;
+use mission_analysis::envelope::{EnvelopeReport, EnvelopeSettings};
+use mission_analysis::surface::SurfaceSettings;
+use mission_report::Figure;
 
 /// Flags of the envelope analysis shared by `rpas envelope` and `rpas report`.
 #[derive(Debug, Clone, Args)]
@@ -91,7 +91,7 @@ pub(crate) fn envelope_dir(
     figures: bool,
     label: &str,
 ) -> Result<(EnvelopeReport, Vec<Figure>)> {
-    report::envelope_dir(dir, out, &flags.settings(), figures, label)
+    mission_report::envelope_dir(dir, out, &flags.settings(), figures, label)
         .with_context(|| format!("envelopes of the sweep {}", dir.display()))
 }
 

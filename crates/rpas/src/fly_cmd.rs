@@ -7,10 +7,10 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use mission_mc::flight::{FlightRequest, Flown, configuration, flight_json, fly};
-use mission_mc::plot::{FlightFrame, flight_figure};
-use mission_mc::sweep::{RunnerFactory, SampleResult, SimRunner, SimRunnerFactory, read_row};
+use mission_report::plot::{FlightFrame, flight_figure};
 use mission_sim::{Outcome, SimSettings, Trajectory};
+use mission_sweep::flight::{FlightRequest, Flown, configuration, flight_json, fly};
+use mission_sweep::{RunnerFactory, SampleResult, SimRunner, SimRunnerFactory, read_row};
 use serde_json::{Value, json};
 
 use crate::fly_output::{self, TrajectoryFormat};
@@ -103,8 +103,8 @@ fn flight_of_flags(args: &FlyArgs) -> Result<Flight> {
         Some(other) => bail!("--compat must be `aerobench`, got {other:?}"),
     };
     let factory = args.sim.factory_over(&mission_arg, base)?;
-    let flag_error = |e: mission_mc::flight::FlightError| match e {
-        mission_mc::flight::FlightError::Argument {
+    let flag_error = |e: mission_sweep::flight::FlightError| match e {
+        mission_sweep::flight::FlightError::Argument {
             field,
             value,
             allowed,

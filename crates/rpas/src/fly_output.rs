@@ -7,14 +7,14 @@ use std::fs::File;
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
-use mission_mc::flight::trajectory_batch;
 use mission_sim::Trajectory;
+use mission_sweep::flight::trajectory_batch;
 use parquet::arrow::ArrowWriter;
 use parquet::basic::Compression;
 use parquet::file::properties::WriterProperties;
 
 /// The columns of a trajectory file (the library's).
-pub(crate) use mission_mc::flight::TRAJECTORY_COLUMNS as COLUMNS;
+pub(crate) use mission_sweep::flight::TRAJECTORY_COLUMNS as COLUMNS;
 
 /// A trajectory file format.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

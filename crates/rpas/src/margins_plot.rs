@@ -1,11 +1,11 @@
 //! `rpas margins --plot`: the frequency responses of the inner loop's
-//! loops, drawn by `mission_mc::plot::margins_figure`.
+//! loops, drawn by `mission_report::plot::margins_figure`.
 
 use std::path::Path;
 
 use anyhow::{Context, Result};
 use f16_control::margins::{FeedbackLoop, Margins, inner_loops};
-use mission_mc::plot::{LociCurve, margins_figure};
+use mission_report::plot::{LociCurve, margins_figure};
 
 use crate::margins_cmd::Analysis;
 

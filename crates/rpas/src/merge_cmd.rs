@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use mission_mc::sweep::merge_shards;
+use mission_sweep::merge_shards;
 
 /// Flags of `rpas merge`.
 #[derive(Debug, Args)]

@@ -2,7 +2,7 @@
 
 use anyhow::{Context, Result};
 use clap::Args;
-use mission_mc::rcp::{RcpOutcome, RcpQuery, RcpQueryError, bound_str, rcp_outcome, to_json};
+use mission_sweep::rcp::{RcpOutcome, RcpQuery, RcpQueryError, bound_str, rcp_outcome, to_json};
 use rcp_metrics::{
     Bitrate, BitratePreset, Compact, LatencyLimit, LinkFamily, Probability, Seconds,
 };

@@ -1,21 +1,19 @@
 //! `rpas report`: sweep, envelopes and figures of the paper's configuration
 //! (`remote-pilot`) and of `remote-autopilot` on the same samples, into a
 //! folder with an `index.html` (the figures and the page are
-//! `mission_mc::report`'s).
+//! `mission_report`'s).
 
 use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use mission_mc::report::{
+use mission_report::{
     LatencySection, Section, difference_figures, example_flights, explain, index_html,
     latency_scan, latency_scan_figure, linear_margins, outcome_runs, trajectory_figures,
 };
-use mission_mc::sweep::{
-    Shard, SimRunnerFactory, SweepSettings, SyntheticRunnerFactory, run_sweep,
-};
 use mission_sim::Autonomy;
+use mission_sweep::{Shard, SimRunnerFactory, SweepSettings, SyntheticRunnerFactory, run_sweep};
 
 use crate::envelope_cmd::{EnvelopeFlags, envelope_dir};
 use crate::sweep_cmd::{Bar, DesignArgs, RunnerKind};

@@ -6,7 +6,7 @@
 //! `describe()` is what a sweep's manifest records, and `rpas fly
 //! --from-sweep` rebuilds it from there.
 //!
-//! The flags are a clap face of `mission_mc::options::SimOptions`, which
+//! The flags are a clap face of `mission_sweep::options::SimOptions`, which
 //! holds the logic (the Python package uses the same with keywords); names
 //! are parsed with the library's own parsers, so a flag accepts exactly what
 //! a mission file or a keyword accepts.
@@ -14,12 +14,12 @@
 use anyhow::{Context, Result};
 use clap::Args;
 use commlink::OvertakingRule;
-use mission_mc::options::{
-    CaptureKind, IntegratorKind, JitterKind, SimOptions, StationKind, Style, overtaking_from_name,
-};
-use mission_mc::sweep::{LatencySplit, SimRunnerFactory};
 use mission_sim::mission::{parse_arrival, parse_autonomy, parse_lost_link};
 use mission_sim::{ArrivalRule, Autonomy, LostLinkPolicy, Mission, SimSettings};
+use mission_sweep::options::{
+    CaptureKind, IntegratorKind, JitterKind, SimOptions, StationKind, Style, overtaking_from_name,
+};
+use mission_sweep::{LatencySplit, SimRunnerFactory};
 
 /// A clap value parser from a library `from_name`.
 fn named<T>(

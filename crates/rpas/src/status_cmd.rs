@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use mission_mc::sweep::{Shard, ShardStatus, SweepStatus, sweep_status};
+use mission_sweep::{Shard, ShardStatus, SweepStatus, sweep_status};
 use serde_json::{Value, json};
 
 /// Flags of `rpas status`.

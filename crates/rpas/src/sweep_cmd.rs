@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use mission_mc::sweep::{
+use mission_sweep::{
     Design, GridDesign, Progress, RunnerFactory, Shard, SweepOutcome, SweepSettings,
     SyntheticRunnerFactory, UniformDesign, run_sweep,
 };

@@ -24,12 +24,12 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 use clap::{Parser, Subcommand};
-use mission_mc::sweep::{
+use mission_sim::integrate::Method;
+use mission_sim::mission::Mission;
+use mission_sweep::{
     Design, NoProgress, RunnerFactory, SampleSpec, SimRunner, SimRunnerFactory, SweepSettings,
     run_sweep,
 };
-use mission_sim::integrate::Method;
-use mission_sim::mission::Mission;
 
 /// The paper's full sweep size.
 const PAPER_SAMPLES: f64 = 1_124_413.0;

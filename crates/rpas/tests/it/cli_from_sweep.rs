@@ -1,0 +1,209 @@
+//! `rpas fly` takes the simulator flags of `rpas sweep`, and `rpas fly
+//! --from-sweep DIR --sample I` flies row `I` of a sweep again with the
+//! settings its manifest records, bit for bit.
+
+use std::path::{Path, PathBuf};
+
+use crate::common::{assert_bad, json, rpas};
+use mission_sweep::{SampleRow, read_sweep};
+
+/// Non-default settings in every part of the configuration: integrator,
+/// capture check, lost-link policy, link family, latency split.
+const SETTINGS: [&str; 12] = [
+    "--integrator",
+    "rk4",
+    "--rk4-step",
+    "0.005",
+    "--capture",
+    "grid",
+    "--lost-link",
+    "hold-last",
+    "--mean-outage-s",
+    "3",
+    "--latency-model",
+    "round-trip",
+];
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("rpas-from-sweep-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn sweep(dir: &Path, samples: &str, extra: &[&str]) -> Vec<SampleRow> {
+    let d = dir.to_str().unwrap();
+    let mut args = vec![
+        "sweep",
+        "--mission",
+        "paper-s2",
+        "--samples",
+        samples,
+        "--seed",
+        "5",
+        "--chunk-size",
+        "4",
+        "--quiet",
+        "--out",
+        d,
+    ];
+    args.extend_from_slice(extra);
+    let out = rpas(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    read_sweep(dir).unwrap().1
+}
+
+fn bits(v: &serde_json::Value) -> Option<u64> {
+    v.as_f64().map(f64::to_bits)
+}
+
+#[test]
+fn a_row_with_non_default_settings_is_flown_again_bit_for_bit() {
+    let dir = scratch("rk4");
+    let rows = sweep(&dir, "6", &SETTINGS);
+    let d = dir.to_str().unwrap();
+    for row in &rows {
+        let i = row.spec.index.to_string();
+        let v = json(&["fly", "--from-sweep", d, "--sample", &i, "--json"]);
+        assert_eq!(v["from_sweep"]["row_matches"], true, "sample {i}: {v}");
+        assert_eq!(v["success"], row.result.success, "sample {i}");
+        assert_eq!(
+            bits(&v["completion_time_s"]),
+            row.result.completion_time_s.map(f64::to_bits),
+            "sample {i}"
+        );
+        // The settings came from the manifest.
+        assert_eq!(v["lost_link"], "hold-last");
+        assert_eq!(v["latency_model"], "round-trip");
+        assert!(
+            v["configuration"]
+                .as_str()
+                .unwrap()
+                .contains("capture on a 30 Hz grid")
+        );
+        assert_eq!(bits(&v["availability"]), Some(row.spec.p_a.to_bits()));
+        assert_eq!(bits(&v["latency_s"]), Some(row.spec.eps_s.to_bits()));
+        assert_eq!(
+            bits(&v["uplink_latency_s"]),
+            Some((0.5 * row.spec.eps_s).to_bits())
+        );
+    }
+    // The same row from the flags by hand: the same path from flags to
+    // settings as the sweep's.
+    let row = &rows[3];
+    let (p_a, eps) = (row.spec.p_a.to_string(), row.spec.eps_s.to_string());
+    let mut args = vec![
+        "fly",
+        "--mission",
+        "paper-s2",
+        "--availability",
+        &p_a,
+        "--latency",
+        &eps,
+        "--seed",
+        "5",
+        "--sample",
+        "3",
+        "--json",
+    ];
+    args.extend_from_slice(&SETTINGS);
+    let v = json(&args);
+    assert_eq!(
+        bits(&v["completion_time_s"]),
+        row.result.completion_time_s.map(f64::to_bits)
+    );
+    assert_eq!(v["success"], row.result.success);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_row_of_a_default_sweep_is_flown_again_with_its_trajectory() {
+    let dir = scratch("default");
+    let rows = sweep(&dir, "3", &[]);
+    let d = dir.to_str().unwrap();
+    let csv = dir.join("row2.csv");
+    let v = json(&[
+        "fly",
+        "--from-sweep",
+        d,
+        "--sample",
+        "2",
+        "--json",
+        "--trajectory",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(v["from_sweep"]["row_matches"], true, "{v}");
+    assert_eq!(
+        bits(&v["completion_time_s"]),
+        rows[2].result.completion_time_s.map(f64::to_bits)
+    );
+    assert!(std::fs::read_to_string(&csv).unwrap().lines().count() > 100);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn from_sweep_refuses_flags_that_would_change_the_row() {
+    let dir = scratch("bad");
+    sweep(&dir, "2", &[]);
+    let d = dir.to_str().unwrap();
+    assert_bad(&["fly", "--from-sweep", d, "--rtol", "1e-6"], "--rtol");
+    assert_bad(
+        &["fly", "--from-sweep", d, "--availability", "0.5"],
+        "--availability",
+    );
+    assert_bad(&["fly", "--from-sweep", d, "--sample", "7"], "sample");
+    // A sweep of the test double has no simulator to rebuild.
+    let synth = scratch("synthetic");
+    let s = synth.to_str().unwrap();
+    let out = rpas(&[
+        "sweep",
+        "--runner",
+        "synthetic",
+        "--samples",
+        "4",
+        "--quiet",
+        "--out",
+        s,
+    ]);
+    assert!(out.status.success());
+    assert_bad(&["fly", "--from-sweep", s], "runner");
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::remove_dir_all(&synth).ok();
+}
+
+#[test]
+fn fly_takes_the_sweep_flags_and_checks_their_combinations() {
+    // Integrator flags of the other integrator, a grid rate without the
+    // grid, a sampled-station flag with the continuous station.
+    assert_bad(&["fly", "--integrator", "rk4", "--rtol", "1e-6"], "--rtol");
+    assert_bad(&["fly", "--rk4-step", "0.01"], "--rk4-step");
+    assert_bad(&["fly", "--capture-grid-hz", "60"], "--capture-grid-hz");
+    assert_bad(&["fly", "--frame-rate-hz", "20"], "--frame-rate-hz");
+    assert_bad(&["fly", "--max-steps", "0"], "--max-steps");
+    // A small step limit ends the run as a recorded failure.
+    let v = json(&[
+        "fly",
+        "--mission",
+        "paper-s2",
+        "--max-steps",
+        "50",
+        "--json",
+    ]);
+    assert_eq!(v["failure_reason"], "step-limit");
+    // --compat is a base that flags override.
+    let v = json(&[
+        "fly",
+        "--mission",
+        "aerobench-waypoint",
+        "--compat",
+        "aerobench",
+        "--capture",
+        "exact",
+        "--json",
+    ]);
+    assert_eq!(v["autonomy"], "onboard");
+    assert!(!v["configuration"].as_str().unwrap().contains("grid"));
+}
