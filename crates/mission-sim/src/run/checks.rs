@@ -4,8 +4,8 @@
 
 use f16_dynamics::{EnvelopeViolation, NUM_STATES, idx};
 
-use super::closed_loop::{F0, I0};
 use super::plant::Plant;
+use super::state::INTEGRATORS;
 use crate::integrate::Segment;
 use crate::{FailureReason, SIM_STATES};
 
@@ -24,7 +24,8 @@ impl<G> Plant<G> {
                 other => FailureReason::Envelope(other),
             });
         }
-        if y[I0..F0 + 3].iter().any(|v| !v.is_finite()) {
+        // Both sets of integrators, the controller's and the fallback's.
+        if y[INTEGRATORS..SIM_STATES].iter().any(|v| !v.is_finite()) {
             return Some(FailureReason::NonFinite);
         }
         if let Some(a) = &self.airspace {

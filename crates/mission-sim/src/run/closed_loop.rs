@@ -3,78 +3,51 @@
 //! of `(t, y)` and of the run's discrete state [`Ctx`], which changes only at
 //! stops.
 //!
-//! The state vector `y` ([`crate::SimState`]) holds the 13 aircraft states,
-//! 3 controller integrators from [`I0`] (on board, or the station's on the
-//! on-board clock under remote piloting) and 3 integrators of the on-board
-//! level-hold fallback from [`F0`].
+//! This file composes the parts below it, which know nothing of it: the
+//! state layout (`state.rs`), the link's state and lost-link policies
+//! (`link.rs`), the saturation modes and switch search (`saturation.rs`),
+//! the continuous station's command (`continuous_station.rs`), the sampled
+//! station's held command frame and its [`Onboard`] interface
+//! (`sampled_station.rs`), and the history (`history.rs`).
+//!
+//! The state vector `y` ([`crate::SimState`]) holds the 13 aircraft
+//! states, the controller integrators from [`INTEGRATORS`] (on board, or
+//! the station's on the on-board clock under remote piloting) and the
+//! on-board level-hold fallback's integrators from
+//! [`FALLBACK_INTEGRATORS`] (see `state.rs`).
 
 use f16_control::References;
-use f16_control::autopilot::sin_flight_path_angle;
-use f16_dynamics::{ControlVector, NUM_STATES, StateTrig, StateVector, idx};
+use f16_dynamics::{ControlVector, NUM_STATES, StateTrig, StateVector};
 
+use super::continuous_station::{ContinuousStation, Delays, PreHistory, Targets};
 use super::history::History;
-use super::link::{LinkState, LostLinkHold};
+use super::link::{LinkState, LostLinkHold, PilotCommand};
 use super::plant::Plant;
-use super::sampled_station::CommandFrame;
-use super::saturation::{NO_LAW, Sat, classify, saturate};
-use crate::{Autonomy, Guidance, SimState};
-
-/// Components in the step-size control norm: the aircraft states and the
-/// controller integrators.
-pub(crate) const N_ERR: usize = 16;
-/// First of the controller integrators in `y`.
-pub(crate) const I0: usize = NUM_STATES;
-/// First of the fallback's integrators in `y`.
-pub(crate) const F0: usize = NUM_STATES + 3;
-
-/// The aircraft part of `y`.
-#[inline]
-pub(crate) fn aircraft(y: &SimState) -> StateVector {
-    let mut x = [0.0; NUM_STATES];
-    x.copy_from_slice(&y[..NUM_STATES]);
-    x
-}
-
-/// The continuous station's latencies (all 0 with the sampled station,
-/// whose delays live in its channels, and on board).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Delays {
-    /// Uplink latency `eps_up`, s.
-    pub(crate) eps_up_s: f64,
-    /// Downlink latency `eps_down`, s.
-    pub(crate) eps_down_s: f64,
-    /// The control delay `D = eps_up + eps_down`, s.
-    pub(crate) d_s: f64,
-}
-
-/// Before `t = 0` everything is frozen at the initial state and the
-/// station's first command.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct PreHistory {
-    /// The station's command at `t = 0`.
-    pub(crate) c0: ControlVector,
-    /// The references at `t = 0`.
-    pub(crate) ref0: References,
-    /// The station's integrators before 0: `E(s) = s * dy0`.
-    pub(crate) dy0: [f64; 3],
-}
-
-/// The target waypoint: of the true state, and as the station sees it at
-/// `t - D`.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct Targets {
-    pub(crate) now: usize,
-    pub(crate) delayed: usize,
-}
+use super::sampled_station::{CommandFrame, Onboard, TELEMETRY, telemetry_frame};
+use super::saturation::{
+    NO_LAW, SAT_HYSTERESIS, Sat, Switch, SwitchSearch, classify, locate_crossing, past_boundary,
+    saturated_law,
+};
+use super::state::{
+    FALLBACK_INTEGRATORS, INTEGRATORS, N_INTEGRATORS, Now, aircraft, fallback_integrators,
+    integrators,
+};
+use crate::integrate::Segment;
+use crate::{Autonomy, Guidance, SIM_STATES, SimState};
 
 /// The run's discrete state: everything the right-hand side reads besides
 /// `(t, y)` and the history. It changes only at stops.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Ctx {
+    /// The continuous station's latencies.
     pub(crate) delays: Delays,
+    /// The frozen pre-history.
     pub(crate) pre: PreHistory,
+    /// The target waypoints, true and as the station sees them.
     pub(crate) targets: Targets,
+    /// The link as the on-board side sees it.
     pub(crate) link: LinkState,
+    /// What the on-board side keeps while the link is lost.
     pub(crate) hold: LostLinkHold,
     /// Saturation modes of the applied command's channels.
     pub(crate) sat: [Sat; 4],
@@ -86,9 +59,13 @@ pub(crate) struct Ctx {
 /// The values the right-hand side computes besides the derivative.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Aux {
+    /// The applied command.
     pub(crate) u: ControlVector,
+    /// The references flown.
     pub(crate) refs: References,
-    pub(crate) integrators: [f64; 3],
+    /// The controller integrators in use (the station's under remote
+    /// piloting).
+    pub(crate) integrators: [f64; N_INTEGRATORS],
     /// The unsaturated command of the control law that produced `u` (NaN
     /// where no law acts: zero commands, a held command, the pre-history).
     pub(crate) v: ControlVector,
@@ -112,27 +89,12 @@ pub(crate) struct Control {
 
 /// The right-hand side with everything it reads.
 pub(crate) struct Rhs<'a, G> {
+    /// The plant.
     pub(crate) plant: &'a Plant<G>,
+    /// The run's discrete state.
     pub(crate) ctx: &'a Ctx,
+    /// The dense-output history (the continuous station's delayed reads).
     pub(crate) hist: &'a History,
-}
-
-/// The on-board fallback law: wings level, hold altitude and airspeed.
-pub(crate) fn level_hold_refs(
-    s: &f16_control::WaypointAutopilotSettings,
-    x: &StateVector,
-    trig: &StateTrig,
-    alt_ft: f64,
-    vt_ftps: f64,
-) -> References {
-    let h_dot = x[idx::VT] * sin_flight_path_angle(trig);
-    let nz = s.altitude_gain * (alt_ft - x[idx::ALT]) - s.climb_rate_gain * h_dot;
-    References {
-        nz_g: nz.min(s.nz_limits_g[1]).max(s.nz_limits_g[0]),
-        ps_radps: s.roll_gain * (0.0 - x[idx::PHI]) - s.roll_rate_gain * x[idx::P],
-        ny_r: 0.0,
-        throttle: (s.throttle_gain * (vt_ftps - x[idx::VT])).clamp(0.0, 1.0),
-    }
 }
 
 impl<G: Guidance> Rhs<'_, G> {
@@ -143,11 +105,10 @@ impl<G: Guidance> Rhs<'_, G> {
     pub(crate) fn law(
         &self,
         x: &StateVector,
-        integrators: &[f64; 3],
+        integrators: &[f64; N_INTEGRATORS],
         refs: &References,
     ) -> (ControlVector, ControlVector) {
-        let v = self.plant.llc.unsaturated_control(x, integrators, refs);
-        (saturate(&v, &self.ctx.sat, &self.plant.limits()), v)
+        saturated_law(self.plant, &self.ctx.sat, x, integrators, refs)
     }
 
     /// The command the station's side would have applied at `t` on a
@@ -161,9 +122,18 @@ impl<G: Guidance> Rhs<'_, G> {
         x: &StateVector,
         trig: &StateTrig,
     ) -> (ControlVector, References, ControlVector) {
-        match &self.ctx.frame {
+        let c = self.ctx;
+        match &c.frame {
             Some(f) => (f.u, f.refs, NO_LAW),
-            None => self.continuous_station(t, y, x, trig),
+            None => ContinuousStation {
+                plant: self.plant,
+                hist: self.hist,
+                delays: &c.delays,
+                pre: &c.pre,
+                targets: &c.targets,
+                sat: &c.sat,
+            }
+            .command(t, y, x, trig),
         }
     }
 
@@ -180,7 +150,7 @@ impl<G: Guidance> Rhs<'_, G> {
         trig: &StateTrig,
         need_int_refs: bool,
     ) -> Control {
-        let i = [y[I0], y[I0 + 1], y[I0 + 2]];
+        let i = integrators(y);
         let c = self.ctx;
         let g = &self.plant.guidance;
         match self.plant.settings.autonomy {
@@ -199,7 +169,7 @@ impl<G: Guidance> Rhs<'_, G> {
                 let refs = if c.link.ok {
                     self.station(t, y, x, trig).1
                 } else {
-                    self.lost_link_refs(x, trig)
+                    c.hold.autopilot_refs(self.plant, x, trig)
                 };
                 let (u, v) = self.law(x, &i, &refs);
                 Control {
@@ -233,13 +203,45 @@ impl<G: Guidance> Rhs<'_, G> {
         }
     }
 
+    /// The remote pilot's control side while no command arrives, the
+    /// station's integrators running on the references `now`.
+    #[inline]
+    fn lost_link_control(
+        &self,
+        y: &SimState,
+        x: &StateVector,
+        trig: &StateTrig,
+        now: References,
+    ) -> Control {
+        match self.ctx.hold.pilot_command(self.plant, x, trig) {
+            PilotCommand::Held(u) => Control {
+                u,
+                refs: now,
+                int_refs: now,
+                fallback: None,
+                v: NO_LAW,
+            },
+            PilotCommand::LevelHold(lr) => {
+                let fi = fallback_integrators(y);
+                let (u, v) = self.law(x, &fi, &lr);
+                Control {
+                    u,
+                    refs: lr,
+                    int_refs: now,
+                    fallback: Some(lr),
+                    v,
+                }
+            }
+        }
+    }
+
     /// The derivative at `(t, y)` into `dy`, and what the loop computed on
     /// the way.
     #[inline]
     pub(crate) fn eval(&self, t: f64, y: &SimState, dy: &mut SimState) -> Aux {
         let x = aircraft(y);
         let trig = StateTrig::new(&x);
-        let i = [y[I0], y[I0 + 1], y[I0 + 2]];
+        let i = integrators(y);
         let c = self.ctx;
         let Control {
             u,
@@ -255,22 +257,23 @@ impl<G: Guidance> Rhs<'_, G> {
             c.frame.is_some() && self.plant.settings.autonomy == Autonomy::RemotePilot;
         if station_frame {
             // The station's integrators are discrete, in the station.
-            dy[I0] = 0.0;
-            dy[I0 + 1] = 0.0;
-            dy[I0 + 2] = 0.0;
+            dy[INTEGRATORS] = 0.0;
+            dy[INTEGRATORS + 1] = 0.0;
+            dy[INTEGRATORS + 2] = 0.0;
         } else {
-            dy[I0] = d.nz_g - d_i_refs.nz_g;
-            dy[I0 + 1] = ps - d_i_refs.ps_radps;
-            dy[I0 + 2] = ny_r - d_i_refs.ny_r;
+            dy[INTEGRATORS] = d.nz_g - d_i_refs.nz_g;
+            dy[INTEGRATORS + 1] = ps - d_i_refs.ps_radps;
+            dy[INTEGRATORS + 2] = ny_r - d_i_refs.ny_r;
         }
+        let f = FALLBACK_INTEGRATORS;
         if let Some(lr) = fallback {
-            dy[F0] = d.nz_g - lr.nz_g;
-            dy[F0 + 1] = ps - lr.ps_radps;
-            dy[F0 + 2] = ny_r - lr.ny_r;
+            dy[f] = d.nz_g - lr.nz_g;
+            dy[f + 1] = ps - lr.ps_radps;
+            dy[f + 2] = ny_r - lr.ny_r;
         } else {
-            dy[F0] = 0.0;
-            dy[F0 + 1] = 0.0;
-            dy[F0 + 2] = 0.0;
+            dy[f] = 0.0;
+            dy[f + 1] = 0.0;
+            dy[f + 2] = 0.0;
         }
         let integrators = match &c.frame {
             Some(f) if station_frame => f.e,
@@ -288,8 +291,11 @@ impl<G: Guidance> Rhs<'_, G> {
 /// The closed loop of one run: the plant, the run's discrete state, the
 /// dense-output history and the count of right-hand-side evaluations.
 pub(crate) struct ClosedLoop<'a, G> {
+    /// The plant.
     pub(crate) plant: &'a Plant<G>,
+    /// The run's discrete state.
     pub(crate) ctx: Ctx,
+    /// The dense-output history.
     pub(crate) hist: &'a mut History,
     /// Right-hand-side evaluations so far, all included (steps, event
     /// searches and probes, telemetry frames).
@@ -338,5 +344,96 @@ impl<G: Guidance> ClosedLoop<'_, G> {
     ) -> Aux {
         self.ctx.sat[k] = m;
         self.eval(t, y, f0)
+    }
+
+    /// Commands start (`ok`) or stop arriving at `now.t`. On a loss the
+    /// on-board side holds what was arriving, the fallback takes the
+    /// current altitude and airspeed as targets and, under remote piloting,
+    /// its integrators restart at 0 (in `now.y`).
+    pub(crate) fn set_link(&mut self, ok: bool, now: &mut Now) {
+        if !ok {
+            let x = aircraft(&now.y);
+            let (u, refs, _) = self.rhs().station(now.t, &now.y, &x, &StateTrig::new(&x));
+            self.ctx.hold.hold(&u, refs, &self.plant.limits(), &x);
+            if self.plant.settings.autonomy == Autonomy::RemotePilot {
+                let f = FALLBACK_INTEGRATORS;
+                now.y[f] = 0.0;
+                now.y[f + 1] = 0.0;
+                now.y[f + 2] = 0.0;
+            }
+        }
+        self.ctx.link.ok = ok;
+    }
+
+    /// A saturation switch of the history-only command in `(t0, t1]`: one
+    /// probe at `t1`, and the search of [`Self::locate_switch`] only if some
+    /// channel is past its boundary there. A switch that enters and leaves
+    /// inside the interval is left to the step's own stage check.
+    pub(crate) fn predict_switch(&mut self, y0: &SimState, t0: f64, t1: f64) -> Option<Switch> {
+        let lim = self.plant.limits();
+        let x = aircraft(y0);
+        self.evals += 1;
+        let v = self.rhs().control(t1, y0, &x, &StateTrig::new(&x), false).v;
+        let sat = self.ctx.sat;
+        let crossed: [bool; 4] =
+            std::array::from_fn(|k| past_boundary(v[k], lim[k], sat[k]) > SAT_HYSTERESIS);
+        if !crossed.iter().any(|&c| c) {
+            return None;
+        }
+        // The crossing is seen at t1: one bracket, no scan.
+        let search = SwitchSearch {
+            t0,
+            t1,
+            crossed,
+            pieces: 1,
+        };
+        self.locate_switch(None, y0, search)
+    }
+
+    /// [`locate_crossing`] of the closed loop's command: on the step's
+    /// dense output `seg`, or, without it, with the state held at `y0` (for
+    /// a command that depends on the history only: the remote pilot's, up
+    /// to `D` ahead). `None` if the dense output shows no crossing (the flag
+    /// came from a stage state only).
+    pub(crate) fn locate_switch(
+        &mut self,
+        seg: Option<&Segment<SIM_STATES>>,
+        y0: &SimState,
+        search: SwitchSearch,
+    ) -> Option<Switch> {
+        let rhs = self.rhs();
+        let mut evals = 0u64;
+        let mut yk = *y0;
+        // Probes need the command only, not the aircraft's derivative.
+        let v_at = |tt: f64| {
+            if let Some(seg) = seg {
+                seg.eval_into(tt, &mut yk, 0);
+            }
+            evals += 1;
+            let x = aircraft(&yk);
+            rhs.control(tt, &yk, &x, &StateTrig::new(&x), false).v
+        };
+        let found = locate_crossing(v_at, &self.ctx.sat, &self.plant.limits(), search);
+        self.evals += evals;
+        found
+    }
+}
+
+impl<G: Guidance> Onboard for ClosedLoop<'_, G> {
+    /// The states and the measured `(Nz, ps, Ny + r)` (two evaluations
+    /// counted: the loop's and the model's derivative).
+    fn telemetry(&mut self, now: &Now) -> [f64; TELEMETRY] {
+        let x = aircraft(&now.y);
+        let mut dy = [0.0; SIM_STATES];
+        let a = self.rhs().eval(now.t, &now.y, &mut dy);
+        let d = self.plant.model.derivatives(&x, &a.u);
+        let (ps, ny_r) = self.plant.llc.measured_ps_nyr(&x, &d);
+        self.evals += 2;
+        telemetry_frame(&x, [d.nz_g, ps, ny_r])
+    }
+
+    /// The frame becomes the command the on-board receiver holds.
+    fn receive(&mut self, frame: CommandFrame) {
+        self.ctx.frame = Some(frame);
     }
 }

@@ -18,65 +18,118 @@
 use f16_control::References;
 use f16_dynamics::{ControlVector, NUM_STATES, StateTrig, StateVector};
 
-use super::closed_loop::{Delays, I0, Rhs, Targets};
-use super::saturation::NO_LAW;
+use super::history::History;
+use super::plant::Plant;
+use super::saturation::{NO_LAW, Sat, saturated_law};
+use super::state::{AIRCRAFT_AND_INTEGRATORS, N_INTEGRATORS, integrators};
 use super::stops::{Stop, StopKind};
 use crate::{Autonomy, Guidance, SimState};
 
-impl<G: Guidance> Rhs<'_, G> {
-    /// The continuous station's command at `t` with the references it flew
-    /// and the unsaturated command.
+/// The continuous station's latencies (all 0 with the sampled station,
+/// whose delays live in its channels, and on board).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Delays {
+    /// Uplink latency `eps_up`, s.
+    pub(crate) eps_up_s: f64,
+    /// Downlink latency `eps_down`, s.
+    pub(crate) eps_down_s: f64,
+    /// The control delay `D = eps_up + eps_down`, s.
+    pub(crate) d_s: f64,
+}
+
+/// Before `t = 0` everything is frozen at the initial state and the
+/// station's first command.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PreHistory {
+    /// The station's command at `t = 0`.
+    pub(crate) c0: ControlVector,
+    /// The references at `t = 0`.
+    pub(crate) ref0: References,
+    /// The station's integrators before 0: `E(s) = s * dy0`.
+    pub(crate) dy0: [f64; N_INTEGRATORS],
+}
+
+/// The target waypoint: of the true state, and as the station sees it at
+/// `t - D`.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Targets {
+    /// The target of the true state (the captures so far).
+    pub(crate) now: usize,
+    /// The target the station flies to, seeing the captures `D` late.
+    pub(crate) delayed: usize,
+}
+
+/// What the continuous station reads at one evaluation of the right-hand
+/// side: the plant, the delayed state in the history, and the run's
+/// delays, pre-history, targets and saturation modes.
+pub(crate) struct ContinuousStation<'a, G> {
+    /// The plant (guidance, inner loop, initial state).
+    pub(crate) plant: &'a Plant<G>,
+    /// The dense-output history the delayed telemetry is read from.
+    pub(crate) hist: &'a History,
+    /// The latencies.
+    pub(crate) delays: &'a Delays,
+    /// The frozen pre-history.
+    pub(crate) pre: &'a PreHistory,
+    /// The targets.
+    pub(crate) targets: &'a Targets,
+    /// The saturation modes of the applied command's channels.
+    pub(crate) sat: &'a [Sat; 4],
+}
+
+impl<G: Guidance> ContinuousStation<'_, G> {
+    /// The continuous station's command at `(t, y)` (aircraft part `x`,
+    /// its trigonometry `trig`) with the references it flew and the
+    /// unsaturated command.
     #[inline]
-    pub(crate) fn continuous_station(
+    pub(crate) fn command(
         &self,
         t: f64,
         y: &SimState,
         x: &StateVector,
         trig: &StateTrig,
     ) -> (ControlVector, References, ControlVector) {
-        let c = self.ctx;
         let Delays {
             eps_up_s,
             eps_down_s,
             d_s,
-        } = c.delays;
-        let guidance = &self.plant.guidance;
-        let remote_pilot = self.plant.settings.autonomy == Autonomy::RemotePilot;
+        } = *self.delays;
+        let plant = self.plant;
+        let pre = self.pre;
+        let guidance = &plant.guidance;
+        let remote_pilot = plant.settings.autonomy == Autonomy::RemotePilot;
         if d_s <= 0.0 {
-            let refs = guidance.references_with_trig(c.targets.now, x, trig);
-            let i = [y[I0], y[I0 + 1], y[I0 + 2]];
-            let (u, v) = self.law(x, &i, &refs);
+            let refs = guidance.references_with_trig(self.targets.now, x, trig);
+            let i = integrators(y);
+            let (u, v) = saturated_law(plant, self.sat, x, &i, &refs);
             return (u, refs, v);
         }
         let sigma = t - d_s;
         if remote_pilot && t - eps_up_s < 0.0 {
             // Before the station's first command arrives: its command at 0.
-            return (c.pre.c0, c.pre.ref0, NO_LAW);
+            return (pre.c0, pre.ref0, NO_LAW);
         }
         let (xs, es) = if sigma < 0.0 {
-            let dy0 = c.pre.dy0;
-            (
-                self.plant.x0,
-                [sigma * dy0[0], sigma * dy0[1], sigma * dy0[2]],
-            )
+            let dy0 = pre.dy0;
+            (plant.x0, [sigma * dy0[0], sigma * dy0[1], sigma * dy0[2]])
         } else {
-            let mut buf = [0.0; 16];
+            let mut buf = [0.0; AIRCRAFT_AND_INTEGRATORS];
             self.hist.read(sigma, &mut buf);
             let mut xs = [0.0; NUM_STATES];
             xs.copy_from_slice(&buf[..NUM_STATES]);
-            (xs, [buf[13], buf[14], buf[15]])
+            (xs, integrators(&buf))
         };
-        let refs = guidance.references(c.targets.delayed, &xs);
+        let refs = guidance.references(self.targets.delayed, &xs);
         if remote_pilot {
             // e(s) = E(sigma) - E(-eps_down), E(s) = s dy0 before 0.
             let off = -eps_down_s;
-            let dy0 = c.pre.dy0;
+            let dy0 = pre.dy0;
             let e = [
                 es[0] - off * dy0[0],
                 es[1] - off * dy0[1],
                 es[2] - off * dy0[2],
             ];
-            let (u, v) = self.law(&xs, &e, &refs);
+            let (u, v) = saturated_law(plant, self.sat, &xs, &e, &refs);
             (u, refs, v)
         } else {
             ([0.0; 4], refs, NO_LAW)

@@ -4,6 +4,7 @@
 
 use std::collections::VecDeque;
 
+use super::state::AIRCRAFT_AND_INTEGRATORS;
 use crate::SIM_STATES;
 use crate::integrate::Segment;
 
@@ -32,12 +33,13 @@ impl History {
         self.tentative = None;
     }
 
-    /// The aircraft states and the controller integrators (the first 16
-    /// components) at `t_s` into `out`: from the tentative step beyond the
-    /// last accepted one, else from the segment holding `t_s` (the first one
-    /// before the start of the history). NaN when there is nothing.
+    /// The aircraft states and the controller integrators (the first
+    /// [`AIRCRAFT_AND_INTEGRATORS`] components of the state) at `t_s` into
+    /// `out`: from the tentative step beyond the last accepted one, else
+    /// from the segment holding `t_s` (the first one before the start of
+    /// the history). NaN when there is nothing.
     #[inline]
-    pub(crate) fn read(&self, t_s: f64, out: &mut [f64; 16]) {
+    pub(crate) fn read(&self, t_s: f64, out: &mut [f64; AIRCRAFT_AND_INTEGRATORS]) {
         let seg = match (self.segs.back(), &self.tentative) {
             (Some(last), Some(tent)) if t_s > last.t1_s() => tent,
             (None, Some(tent)) => tent,
@@ -47,7 +49,7 @@ impl History {
                 &self.segs[k.saturating_sub(1)]
             }
             (None, None) => {
-                *out = [f64::NAN; 16];
+                *out = [f64::NAN; AIRCRAFT_AND_INTEGRATORS];
                 return;
             }
         };
@@ -95,7 +97,7 @@ mod tests {
         h.push(line(0.0, 1.0, 0.0, 1.0), f64::NEG_INFINITY);
         h.push(line(1.0, 0.5, 10.0, 2.0), f64::NEG_INFINITY);
         h.push(line(1.5, 2.0, 100.0, 3.0), f64::NEG_INFINITY);
-        let mut out = [0.0; 16];
+        let mut out = [0.0; AIRCRAFT_AND_INTEGRATORS];
         for (t, want) in [
             (0.25, 0.25),
             (1.0, 12.0),
@@ -115,7 +117,7 @@ mod tests {
     #[test]
     fn the_tentative_step_serves_reads_beyond_the_last_accepted_one() {
         let mut h = History::with_capacity(4);
-        let mut out = [0.0; 16];
+        let mut out = [0.0; AIRCRAFT_AND_INTEGRATORS];
         h.read(0.5, &mut out);
         assert!(out[0].is_nan(), "nothing recorded yet");
         h.tentative = Some(line(0.0, 1.0, 5.0, 1.0));

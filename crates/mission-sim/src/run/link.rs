@@ -16,20 +16,22 @@
 //!   without a command frame ([`commands_arrive`]);
 //! - on board: the link is ignored.
 //!
-//! When commands stop arriving ([`ClosedLoop::set_link`]) the on-board side
-//! keeps what was arriving ([`LostLinkHold`]) and the level-hold fallback's
-//! integrators restart; while they do not arrive, the lost-link policy
-//! gives the command ([`Rhs::lost_link_refs`], [`Rhs::lost_link_control`]).
+//! When commands stop arriving the on-board side keeps what was arriving
+//! ([`LostLinkHold::hold`]) and the level-hold fallback's integrators
+//! restart (the closed loop's `set_link`); while they do not arrive, the
+//! lost-link policy gives the command ([`LostLinkHold::autopilot_refs`],
+//! [`LostLinkHold::pilot_command`], with the fallback law
+//! [`level_hold_refs`]).
 
 use commlink::LinkTrace;
-use f16_control::References;
+use f16_control::autopilot::sin_flight_path_angle;
+use f16_control::{References, WaypointAutopilotSettings};
 use f16_dynamics::{ControlVector, StateTrig, StateVector, idx};
 
-use super::Now;
-use super::closed_loop::{ClosedLoop, Control, Delays, F0, Rhs, aircraft, level_hold_refs};
-use super::saturation::NO_LAW;
+use super::continuous_station::Delays;
+use super::plant::Plant;
 use super::stops::{Stop, StopKind};
-use crate::{ArrivalRule, Autonomy, Guidance, LostLinkPolicy, SimState};
+use crate::{ArrivalRule, LostLinkPolicy};
 
 /// The link as the on-board side sees it.
 #[derive(Debug, Clone, Copy)]
@@ -51,9 +53,105 @@ pub(crate) struct LostLinkHold {
     /// The last references that arrived: `hold-last` (and the held throttle
     /// of `zero-commands`) under the remote autopilot.
     pub(crate) held_refs: References,
-    /// The altitude (ft) and airspeed (ft/s) the level-hold fallback holds.
+    /// The altitude (ft) the level-hold fallback holds.
     pub(crate) level_alt_ft: f64,
+    /// The airspeed (ft/s) the level-hold fallback holds.
     pub(crate) level_vt_ftps: f64,
+}
+
+/// The remote pilot's command while no command arrives.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum PilotCommand {
+    /// A held command (`zero-commands`: zeros; `hold-last`: the last one
+    /// that arrived).
+    Held(ControlVector),
+    /// The level-hold fallback flies these references on its own
+    /// integrators.
+    LevelHold(References),
+}
+
+impl LostLinkHold {
+    /// Commands stop arriving, the station's side having applied `u`
+    /// (held saturated to the channels' limits `lim`) and `refs` at the
+    /// aircraft state `x`, whose altitude and airspeed the fallback takes
+    /// as targets.
+    pub(crate) fn hold(
+        &mut self,
+        u: &ControlVector,
+        refs: References,
+        lim: &[[f64; 2]; 4],
+        x: &StateVector,
+    ) {
+        self.held_u = std::array::from_fn(|k| u[k].min(lim[k][1]).max(lim[k][0]));
+        self.held_refs = refs;
+        self.level_alt_ft = x[idx::ALT];
+        self.level_vt_ftps = x[idx::VT];
+    }
+
+    /// The remote autopilot's references while no command arrives, by the
+    /// plant's lost-link policy.
+    #[inline]
+    pub(crate) fn autopilot_refs<G>(
+        &self,
+        plant: &Plant<G>,
+        x: &StateVector,
+        trig: &StateTrig,
+    ) -> References {
+        match plant.settings.lost_link {
+            LostLinkPolicy::ZeroCommands => References {
+                throttle: self.held_refs.throttle,
+                ..References::default()
+            },
+            LostLinkPolicy::HoldLast => self.held_refs,
+            LostLinkPolicy::LevelHold => self.level_hold(plant, x, trig),
+        }
+    }
+
+    /// The remote pilot's command while no command arrives, by the plant's
+    /// lost-link policy.
+    #[inline]
+    pub(crate) fn pilot_command<G>(
+        &self,
+        plant: &Plant<G>,
+        x: &StateVector,
+        trig: &StateTrig,
+    ) -> PilotCommand {
+        match plant.settings.lost_link {
+            LostLinkPolicy::ZeroCommands => PilotCommand::Held([0.0; 4]),
+            LostLinkPolicy::HoldLast => PilotCommand::Held(self.held_u),
+            LostLinkPolicy::LevelHold => PilotCommand::LevelHold(self.level_hold(plant, x, trig)),
+        }
+    }
+
+    /// The fallback's references towards the held altitude and airspeed.
+    #[inline]
+    fn level_hold<G>(&self, plant: &Plant<G>, x: &StateVector, trig: &StateTrig) -> References {
+        level_hold_refs(
+            &plant.ap_settings,
+            x,
+            trig,
+            self.level_alt_ft,
+            self.level_vt_ftps,
+        )
+    }
+}
+
+/// The on-board fallback law: wings level, hold altitude and airspeed.
+fn level_hold_refs(
+    s: &WaypointAutopilotSettings,
+    x: &StateVector,
+    trig: &StateTrig,
+    alt_ft: f64,
+    vt_ftps: f64,
+) -> References {
+    let h_dot = x[idx::VT] * sin_flight_path_angle(trig);
+    let nz = s.altitude_gain * (alt_ft - x[idx::ALT]) - s.climb_rate_gain * h_dot;
+    References {
+        nz_g: nz.min(s.nz_limits_g[1]).max(s.nz_limits_g[0]),
+        ps_radps: s.roll_gain * (0.0 - x[idx::PHI]) - s.roll_rate_gain * x[idx::P],
+        ny_r: 0.0,
+        throttle: (s.throttle_gain * (vt_ftps - x[idx::VT])).clamp(0.0, 1.0),
+    }
 }
 
 /// The trace's switches as the uplink and downlink views see them, in time
@@ -144,95 +242,6 @@ pub(crate) fn commands_arrive(
     match lost_at_s {
         Some(lost_at) => t < lost_at,
         None => !remote || (state.up_on && state.down_on),
-    }
-}
-
-impl<G: Guidance> ClosedLoop<'_, G> {
-    /// Commands start (`ok`) or stop arriving at `now.t`. On a loss the
-    /// on-board side holds what was arriving, the fallback takes the
-    /// current altitude and airspeed as targets and, under remote piloting,
-    /// its integrators restart at 0 (in `now.y`).
-    pub(crate) fn set_link(&mut self, ok: bool, now: &mut Now) {
-        if !ok {
-            let x = aircraft(&now.y);
-            let (u, refs, _) = self.rhs().station(now.t, &now.y, &x, &StateTrig::new(&x));
-            let lim = self.plant.limits();
-            let hold = &mut self.ctx.hold;
-            hold.held_u = std::array::from_fn(|k| u[k].min(lim[k][1]).max(lim[k][0]));
-            hold.held_refs = refs;
-            hold.level_alt_ft = x[idx::ALT];
-            hold.level_vt_ftps = x[idx::VT];
-            if self.plant.settings.autonomy == Autonomy::RemotePilot {
-                now.y[F0] = 0.0;
-                now.y[F0 + 1] = 0.0;
-                now.y[F0 + 2] = 0.0;
-            }
-        }
-        self.ctx.link.ok = ok;
-    }
-}
-
-impl<G: Guidance> Rhs<'_, G> {
-    /// The remote autopilot's references while no command arrives.
-    #[inline]
-    pub(crate) fn lost_link_refs(&self, x: &StateVector, trig: &StateTrig) -> References {
-        let hold = &self.ctx.hold;
-        match self.plant.settings.lost_link {
-            LostLinkPolicy::ZeroCommands => References {
-                throttle: hold.held_refs.throttle,
-                ..References::default()
-            },
-            LostLinkPolicy::HoldLast => hold.held_refs,
-            LostLinkPolicy::LevelHold => level_hold_refs(
-                &self.plant.ap_settings,
-                x,
-                trig,
-                hold.level_alt_ft,
-                hold.level_vt_ftps,
-            ),
-        }
-    }
-
-    /// The remote pilot's control side while no command arrives, the
-    /// station's integrators running on the references `now`.
-    #[inline]
-    pub(crate) fn lost_link_control(
-        &self,
-        y: &SimState,
-        x: &StateVector,
-        trig: &StateTrig,
-        now: References,
-    ) -> Control {
-        let hold = &self.ctx.hold;
-        let held = |u: ControlVector| Control {
-            u,
-            refs: now,
-            int_refs: now,
-            fallback: None,
-            v: NO_LAW,
-        };
-        match self.plant.settings.lost_link {
-            LostLinkPolicy::ZeroCommands => held([0.0; 4]),
-            LostLinkPolicy::HoldLast => held(hold.held_u),
-            LostLinkPolicy::LevelHold => {
-                let lr = level_hold_refs(
-                    &self.plant.ap_settings,
-                    x,
-                    trig,
-                    hold.level_alt_ft,
-                    hold.level_vt_ftps,
-                );
-                let fi = [y[F0], y[F0 + 1], y[F0 + 2]];
-                let (u, v) = self.law(x, &fi, &lr);
-                Control {
-                    u,
-                    refs: lr,
-                    int_refs: now,
-                    fallback: Some(lr),
-                    v,
-                }
-            }
-        }
     }
 }
 

@@ -16,15 +16,34 @@
 //!    accepted, recorded, checked for failures, and the switch or capture
 //!    at its end applied.
 //!
-//! The parts, one concern a file: the right-hand side and the run's
-//! discrete state (`closed_loop.rs`), the history of dense outputs
-//! (`history.rs`), link switches and lost-link policies (`link.rs`), the
-//! continuous and the sampled station (`continuous_station.rs`,
-//! `sampled_station.rs`), saturation switches (`saturation.rs`), captures
-//! (`capture.rs`), failure checks (`checks.rs`), the stepper and its
-//! step-size control (`stepper.rs`), the stops (`stops.rs`), what the
-//! simulator fixes for its life (`plant.rs`); trajectory recording is the
-//! sink of `crate::trajectory`.
+//! The parts, one concern a file, in layers: a file uses only files of the
+//! layers above it (and, where said, of its own), never one below, and
+//! only `closed_loop.rs` has methods on the closed loop's types
+//! (`ClosedLoop`, `Rhs`).
+//!
+//! 1. Leaves: the state vector's layout, named, and the state at an
+//!    instant (`state.rs`); what the simulator fixes for its life
+//!    (`plant.rs`); the stops (`stops.rs`).
+//! 2. Parts on the plant and the state: the history of dense outputs
+//!    (`history.rs`); saturation modes, the saturated law and the switch
+//!    search (`saturation.rs`); captures and failure checks on the plant
+//!    (`capture.rs`, `checks.rs`: `impl Plant` blocks that `plant.rs`
+//!    does not use).
+//! 3. The stations and the link, each with its own state types: the
+//!    continuous station's command, delays, pre-history, targets and
+//!    delayed stops (`continuous_station.rs`); the sampled station, which
+//!    drives the on-board side through its `Onboard` trait
+//!    (`sampled_station.rs`); link switches, the lost-link hold and the
+//!    lost-link policies (`link.rs`, which reads the continuous station's
+//!    `Delays`).
+//! 4. The closed loop (`closed_loop.rs`): the run's discrete state `Ctx`,
+//!    the right-hand side `Rhs` and `ClosedLoop`, composed of the above
+//!    (and implementing `Onboard`).
+//! 5. The stepper and its step-size control (`stepper.rs`).
+//! 6. The run: this file and `step.rs` (one try at a step, the rest of
+//!    `Run`'s methods).
+//!
+//! Trajectory recording is the sink of `crate::trajectory`.
 
 mod capture;
 mod checks;
@@ -35,6 +54,7 @@ mod link;
 mod plant;
 mod sampled_station;
 mod saturation;
+mod state;
 mod step;
 mod stepper;
 mod stops;
@@ -42,35 +62,25 @@ mod stops;
 use commlink::LinkTrace;
 use f16_dynamics::{ControlVector, NUM_STATES, idx};
 
-pub(crate) use closed_loop::{ClosedLoop, aircraft};
+pub(crate) use closed_loop::ClosedLoop;
 pub(crate) use history::History;
 pub(crate) use plant::Plant;
 pub(crate) use sampled_station::{Frames, SampledRun};
+pub(crate) use state::aircraft;
 
 use crate::trajectory::TrajectorySink;
 use crate::{
-    Autonomy, FailureReason, Guidance, Outcome, RunSummary, SIM_STATES, SimState, Trajectory,
-    TrajectoryRow,
+    Autonomy, FailureReason, Guidance, Outcome, RunSummary, SIM_STATES, Trajectory, TrajectoryRow,
 };
 use capture::CaptureTracker;
-use closed_loop::{Ctx, Delays, PreHistory, Targets};
-use continuous_station::DelayedView;
+use closed_loop::Ctx;
+use continuous_station::{DelayedView, Delays, PreHistory, Targets};
 use link::{LinkState, LinkSwitches, LostLinkHold, commands_arrive};
 use sampled_station::CommandFrame;
 use saturation::{NO_LAW, Sat, Switch};
+use state::Now;
 use stepper::Stepper;
 use stops::{Stop, StopKind};
-
-/// The state at the current instant.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Now {
-    /// Time, s.
-    pub(crate) t: f64,
-    /// The state.
-    pub(crate) y: SimState,
-    /// The right-hand side at `(t, y)` (the first stage of the next step).
-    pub(crate) f0: SimState,
-}
 
 /// Most saturation-mode changes at one instant without a step in between:
 /// a guard against chattering between modes.
@@ -296,7 +306,7 @@ impl<'a, G: Guidance> Run<'a, G> {
             .view
             .apply_due(t, self.captures_s, &mut self.lp.ctx.targets);
         if let Some(sm) = self.sampled.as_mut() {
-            changed |= sm.events(&mut self.lp, self.trace, &self.now);
+            changed |= sm.events(self.lp.plant, &mut self.lp, self.trace, &self.now);
         }
         let lost_at = match (&self.sampled, &self.lp.ctx.frame) {
             (Some(sm), Some(frame)) => sm.lost_at_s(frame),

@@ -16,23 +16,54 @@
 //! arrived for the lost-link timeout.
 //!
 //! Its stops: the telemetry instants, the frames' arrivals and the timeout.
+//!
+//! The station drives the on-board side through [`Onboard`] (implemented by
+//! the closed loop): it samples telemetry there and hands it command frames.
 
 use commlink::{ChannelSettings, DeliveryRule, LinkTrace, PacketChannel, SampleRng};
 use f16_control::References;
-use f16_dynamics::{ControlVector, NUM_STATES};
+use f16_dynamics::{ControlVector, NUM_STATES, StateVector};
 
-use super::Now;
-use super::closed_loop::{ClosedLoop, aircraft};
 use super::plant::Plant;
+use super::state::{N_INTEGRATORS, Now};
 use super::stops::{Stop, StopKind};
-use crate::{Autonomy, Guidance, SIM_STATES, SampledStation, SimError};
+use crate::{Autonomy, Guidance, SampledStation, SimError};
 
+/// First of the measured `(Nz, ps, Ny + r)` in a telemetry frame, after
+/// the 13 aircraft states.
+const MEASURED: usize = NUM_STATES;
 /// Numbers in a telemetry frame: the 13 states and the measured
-/// `(Nz, ps, Ny + r)`.
-const TELEMETRY: usize = NUM_STATES + 3;
+/// `(Nz, ps, Ny + r)` (one per integrator).
+pub(crate) const TELEMETRY: usize = MEASURED + N_INTEGRATORS;
+/// First of the references `[Nz, ps, Ny + r, throttle]` in a command frame,
+/// after the 4 channels of the command `[throttle, elevator, aileron,
+/// rudder]`.
+const COMMAND_REFS: usize = 4;
+/// First of the station's integrators in a command frame, after the 4
+/// references.
+const COMMAND_INTEGRATORS: usize = COMMAND_REFS + 4;
 /// Numbers in a command frame: the command, the references and the
 /// station's integrators.
-const COMMAND: usize = 11;
+const COMMAND: usize = COMMAND_INTEGRATORS + N_INTEGRATORS;
+
+/// The on-board side of the loop, as the sampled station drives it.
+pub(crate) trait Onboard {
+    /// The telemetry frame sampled at `now` with the command held just
+    /// before (see [`telemetry_frame`]).
+    fn telemetry(&mut self, now: &Now) -> [f64; TELEMETRY];
+    /// The on-board receiver takes a command frame: it holds it from now.
+    fn receive(&mut self, frame: CommandFrame);
+}
+
+/// A telemetry frame: the aircraft states `x` and the measured
+/// `(Nz, ps, Ny + r)`.
+#[inline]
+pub(crate) fn telemetry_frame(x: &StateVector, measured: [f64; N_INTEGRATORS]) -> [f64; TELEMETRY] {
+    let mut frame = [0.0; TELEMETRY];
+    frame[..MEASURED].copy_from_slice(x);
+    frame[MEASURED..].copy_from_slice(&measured);
+    frame
+}
 
 /// The sampled station's channels, allocated once per simulator.
 #[derive(Debug, Clone)]
@@ -123,16 +154,37 @@ pub(crate) struct CommandFrame {
     /// The references it was computed for.
     pub(crate) refs: References,
     /// The station's integrators then.
-    pub(crate) e: [f64; 3],
+    pub(crate) e: [f64; N_INTEGRATORS],
     /// When it arrived, s.
     pub(crate) arrival_s: f64,
+}
+
+impl CommandFrame {
+    /// The frame whose payload `p` arrived at `arrival_s`.
+    fn from_payload(p: &[f64; COMMAND], arrival_s: f64) -> Self {
+        Self {
+            u: [p[0], p[1], p[2], p[3]],
+            refs: References {
+                nz_g: p[COMMAND_REFS],
+                ps_radps: p[COMMAND_REFS + 1],
+                ny_r: p[COMMAND_REFS + 2],
+                throttle: p[COMMAND_REFS + 3],
+            },
+            e: [
+                p[COMMAND_INTEGRATORS],
+                p[COMMAND_INTEGRATORS + 1],
+                p[COMMAND_INTEGRATORS + 2],
+            ],
+            arrival_s,
+        }
+    }
 }
 
 /// The station's own state.
 #[derive(Debug, Clone, Copy)]
 struct StationState {
     /// Integrators (remote piloting), rectangle rule over frames.
-    e: [f64; 3],
+    e: [f64; N_INTEGRATORS],
     /// Sample time of the last frame processed (s), NaN before the first.
     last_sample_s: f64,
     /// The waypoint the station flies to.
@@ -165,15 +217,15 @@ impl StationState {
             } else {
                 (sent_s - self.last_sample_s).max(0.0)
             };
-            self.e[0] += dt * (frame[NUM_STATES] - refs.nz_g);
-            self.e[1] += dt * (frame[NUM_STATES + 1] - refs.ps_radps);
-            self.e[2] += dt * (frame[NUM_STATES + 2] - refs.ny_r);
+            self.e[0] += dt * (frame[MEASURED] - refs.nz_g);
+            self.e[1] += dt * (frame[MEASURED + 1] - refs.ps_radps);
+            self.e[2] += dt * (frame[MEASURED + 2] - refs.ny_r);
             let u = plant.llc.control(&x, &self.e, &refs);
-            out[..4].copy_from_slice(&u);
+            out[..COMMAND_REFS].copy_from_slice(&u);
         }
         self.last_sample_s = sent_s;
-        out[4..8].copy_from_slice(&refs.to_array());
-        out[8..].copy_from_slice(&self.e);
+        out[COMMAND_REFS..COMMAND_INTEGRATORS].copy_from_slice(&refs.to_array());
+        out[COMMAND_INTEGRATORS..].copy_from_slice(&self.e);
         out
     }
 }
@@ -273,11 +325,13 @@ impl<'a> SampledRun<'a> {
     /// held just before `t`) and sent down; the station processes, in
     /// arrival order, every telemetry frame arriving by `t + min_down` and
     /// sends its command frame up at the telemetry's arrival instant;
-    /// command frames arriving by `t` are handed to the on-board receiver.
-    /// Returns whether the held command changed.
+    /// command frames arriving by `t` are handed to the on-board receiver
+    /// `onboard` (of the plant `plant`). Returns whether the held command
+    /// changed.
     pub(crate) fn events<G: Guidance>(
         &mut self,
-        lp: &mut ClosedLoop<'_, G>,
+        plant: &Plant<G>,
+        onboard: &mut impl Onboard,
         trace: &LinkTrace,
         now: &Now,
     ) -> bool {
@@ -293,7 +347,7 @@ impl<'a> SampledRun<'a> {
         loop {
             let mut progressed = false;
             if self.next_frame_k * self.period_s <= t {
-                let frame = telemetry(lp, now);
+                let frame = onboard.telemetry(now);
                 // The buffers are sized for the latencies (checked at the
                 // start of the run): a full buffer cannot happen; a lost
                 // send is a lost frame.
@@ -316,24 +370,13 @@ impl<'a> SampledRun<'a> {
                 if before == Some(held.sent_s) {
                     continue;
                 }
-                let cmd = self.station.process(lp.plant, &held.payload, held.sent_s);
+                let cmd = self.station.process(plant, &held.payload, held.sent_s);
                 let _ = self.frames.up.send(a, cmd, &mut link, &mut self.rngs[0]);
                 progressed = true;
             }
             if self.frames.up.next_arrival_s().is_some_and(|a| a <= t) {
                 if let Some(h) = self.frames.up.poll(t).copied() {
-                    let p = h.payload;
-                    lp.ctx.frame = Some(CommandFrame {
-                        u: [p[0], p[1], p[2], p[3]],
-                        refs: References {
-                            nz_g: p[4],
-                            ps_radps: p[5],
-                            ny_r: p[6],
-                            throttle: p[7],
-                        },
-                        e: [p[8], p[9], p[10]],
-                        arrival_s: t,
-                    });
+                    onboard.receive(CommandFrame::from_payload(&h.payload, t));
                     changed = true;
                 }
                 progressed = true;
@@ -343,22 +386,4 @@ impl<'a> SampledRun<'a> {
             }
         }
     }
-}
-
-/// The telemetry frame sampled at `now` with the command held just before:
-/// the states and the measured `(Nz, ps, Ny + r)` (two evaluations
-/// counted: the loop's and the model's derivative).
-fn telemetry<G: Guidance>(lp: &mut ClosedLoop<'_, G>, now: &Now) -> [f64; TELEMETRY] {
-    let x = aircraft(&now.y);
-    let mut dy = [0.0; SIM_STATES];
-    let a = lp.rhs().eval(now.t, &now.y, &mut dy);
-    let d = lp.plant.model.derivatives(&x, &a.u);
-    let (ps, ny_r) = lp.plant.llc.measured_ps_nyr(&x, &d);
-    lp.evals += 2;
-    let mut frame = [0.0; TELEMETRY];
-    frame[..NUM_STATES].copy_from_slice(&x);
-    frame[NUM_STATES] = d.nz_g;
-    frame[NUM_STATES + 1] = ps;
-    frame[NUM_STATES + 2] = ny_r;
-    frame
 }

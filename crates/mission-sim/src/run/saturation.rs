@@ -5,21 +5,24 @@
 //! right-hand side is smooth inside every step; a command that passes the
 //! boundary of its mode is a switch, located as a stop. Two ways find one:
 //!
-//! - *ahead* ([`ClosedLoop::predict_switch`]): the remote pilot's command up
-//!   to `t + D` is a function of the history alone, so a switch there is
-//!   found before the step (one probe at its end, a search only when it
-//!   shows a crossing) and the step lands on it;
-//! - *inside* a computed step ([`ClosedLoop::locate_switch`]): a stage saw a
-//!   command past its boundary ([`StageWatch`]); the switch is located on
-//!   the step's dense output and the step redone to end on it.
+//! - *ahead*: the remote pilot's command up to `t + D` is a function of the
+//!   history alone, so a switch there is found before the step (one probe
+//!   at its end, a search only when it shows a crossing) and the step lands
+//!   on it;
+//! - *inside* a computed step: a stage saw a command past its boundary
+//!   ([`StageWatch`]); the switch is located on the step's dense output and
+//!   the step redone to end on it.
 //!
-//! The root of each crossing is found by [`illinois`], a regula falsi.
+//! Both searches are [`locate_crossing`] of a command given as a function
+//! of time; the closed loop supplies it (`ClosedLoop::predict_switch`,
+//! `ClosedLoop::locate_switch` in `closed_loop.rs`). The root of each
+//! crossing is found by [`illinois`], a regula falsi.
 
-use f16_dynamics::{ControlVector, StateTrig};
+use f16_control::References;
+use f16_dynamics::{ControlVector, StateVector};
 
-use super::closed_loop::{ClosedLoop, aircraft};
-use crate::integrate::Segment;
-use crate::{Guidance, SIM_STATES, SimState};
+use super::plant::Plant;
+use super::state::N_INTEGRATORS;
 
 /// Bracket width at which a saturation switch counts as located, s.
 pub(crate) const SWITCH_TOL_S: f64 = 1e-10;
@@ -54,6 +57,21 @@ pub(crate) fn classify(v: f64, [lo, hi]: [f64; 2]) -> Sat {
     } else {
         Sat::Free
     }
+}
+
+/// The LQR inner loop's command with the saturation modes `sat` applied,
+/// and the unsaturated command. Inside the limits this is bit-identical to
+/// `LowLevelController::control`.
+#[inline]
+pub(crate) fn saturated_law<G>(
+    plant: &Plant<G>,
+    sat: &[Sat; 4],
+    x: &StateVector,
+    integrators: &[f64; N_INTEGRATORS],
+    refs: &References,
+) -> (ControlVector, ControlVector) {
+    let v = plant.llc.unsaturated_control(x, integrators, refs);
+    (saturate(&v, sat, &plant.limits()), v)
 }
 
 /// The command `v` with the modes `sat` applied on the channels' limits.
@@ -248,61 +266,6 @@ pub(crate) fn locate_crossing(
         g_prev = vq;
     }
     None
-}
-
-impl<G: Guidance> ClosedLoop<'_, G> {
-    /// A saturation switch of the history-only command in `(t0, t1]`: one
-    /// probe at `t1`, and the search of [`Self::locate_switch`] only if some
-    /// channel is past its boundary there. A switch that enters and leaves
-    /// inside the interval is left to the step's own stage check.
-    pub(crate) fn predict_switch(&mut self, y0: &SimState, t0: f64, t1: f64) -> Option<Switch> {
-        let lim = self.plant.limits();
-        let x = aircraft(y0);
-        self.evals += 1;
-        let v = self.rhs().control(t1, y0, &x, &StateTrig::new(&x), false).v;
-        let sat = self.ctx.sat;
-        let crossed: [bool; 4] =
-            std::array::from_fn(|k| past_boundary(v[k], lim[k], sat[k]) > SAT_HYSTERESIS);
-        if !crossed.iter().any(|&c| c) {
-            return None;
-        }
-        // The crossing is seen at t1: one bracket, no scan.
-        let search = SwitchSearch {
-            t0,
-            t1,
-            crossed,
-            pieces: 1,
-        };
-        self.locate_switch(None, y0, search)
-    }
-
-    /// [`locate_crossing`] of the closed loop's command: on the step's
-    /// dense output `seg`, or, without it, with the state held at `y0` (for
-    /// a command that depends on the history only: the remote pilot's, up
-    /// to `D` ahead). `None` if the dense output shows no crossing (the flag
-    /// came from a stage state only).
-    pub(crate) fn locate_switch(
-        &mut self,
-        seg: Option<&Segment<SIM_STATES>>,
-        y0: &SimState,
-        search: SwitchSearch,
-    ) -> Option<Switch> {
-        let rhs = self.rhs();
-        let mut evals = 0u64;
-        let mut yk = *y0;
-        // Probes need the command only, not the aircraft's derivative.
-        let v_at = |tt: f64| {
-            if let Some(seg) = seg {
-                seg.eval_into(tt, &mut yk, 0);
-            }
-            evals += 1;
-            let x = aircraft(&yk);
-            rhs.control(tt, &yk, &x, &StateTrig::new(&x), false).v
-        };
-        let found = locate_crossing(v_at, &self.ctx.sat, &self.plant.limits(), search);
-        self.evals += evals;
-        found
-    }
 }
 
 #[cfg(test)]

@@ -4,9 +4,10 @@
 
 use super::capture::CaptureFound;
 use super::saturation::{Sat, StageWatch, Switch, SwitchSearch, may_reach_limit};
+use super::state::Now;
 use super::stepper::{Attempt, StepCollapsed, Trial};
 use super::stops::Stop;
-use super::{End, MAX_SWITCHES_AT_INSTANT, Now, Progress, Run};
+use super::{End, MAX_SWITCHES_AT_INSTANT, Progress, Run};
 use crate::integrate::Segment;
 use crate::{FailureReason, Guidance, SIM_STATES};
 

@@ -9,9 +9,9 @@
 //! `beta = 0.04`), with no growth right after a rejection; RK4's step is
 //! fixed.
 
-use super::Now;
-use super::closed_loop::{ClosedLoop, N_ERR, Rhs};
+use super::closed_loop::{ClosedLoop, Rhs};
 use super::saturation::StageWatch;
+use super::state::{AIRCRAFT_AND_INTEGRATORS, Now};
 use crate::integrate::{ErrorNorm, Method, Step, dopri5_step, rk4_step};
 use crate::{Guidance, SIM_STATES};
 
@@ -170,7 +170,7 @@ impl Stepper {
                 let norm = ErrorNorm {
                     rtol,
                     atol,
-                    components: N_ERR,
+                    components: AIRCRAFT_AND_INTEGRATORS,
                 };
                 dopri5_step(&mut f, now.t, &now.y, &now.f0, h, &norm)
             }
