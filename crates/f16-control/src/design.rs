@@ -138,14 +138,17 @@ pub enum DesignError {
         /// The allowed range.
         allowed: &'static str,
     },
-    /// No trim at the design point.
-    #[error("trim at the design point failed: {0}")]
+    /// No trim at the design point (the trim's error is the source, not
+    /// repeated in the message: a program printing the chain of causes
+    /// shows it once).
+    #[error("trim at the design point failed")]
     Trim(#[from] TrimError),
     /// The model or linearization settings are invalid.
     #[error(transparent)]
     Parameter(#[from] ParameterError),
-    /// A Riccati solve failed.
-    #[error("{loop_name} LQR design failed: {source}")]
+    /// A Riccati solve failed (the solver's error is the source, not
+    /// repeated in the message).
+    #[error("{loop_name} LQR design failed")]
     Lqr {
         /// `"longitudinal"` or `"lateral"`.
         loop_name: &'static str,
