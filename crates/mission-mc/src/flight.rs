@@ -27,7 +27,7 @@ use mission_sim::{
 };
 use serde_json::{Value, json};
 
-use crate::sweep::{RunnerFactory, SampleSpec, SimRunner, SimRunnerFactory};
+use crate::sweep::{SampleSpec, SimRunner, SimRunnerFactory};
 
 /// A bad flight request or a flight that could not be flown.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -47,9 +47,16 @@ pub enum FlightError {
     /// The simulator refused the flight.
     #[error(transparent)]
     Sim(#[from] SimError),
-    /// The runner could not be built.
-    #[error("{0}")]
-    Runner(String),
+    /// The runner could not be built. Its message is that of the
+    /// simulator's error, which `source()` returns: a program that prints
+    /// the chain of causes prints the source alone (as `rpas fly` does), so
+    /// as not to repeat it.
+    #[error("{source}")]
+    Runner {
+        /// The simulator's error.
+        #[source]
+        source: SimError,
+    },
 }
 
 /// What to fly.
@@ -169,8 +176,8 @@ pub fn fly(request: &FlightRequest, trajectory_rate_hz: Option<f64>) -> Result<F
     }
     let mut runner: SimRunner = request
         .factory
-        .build()
-        .map_err(|e| FlightError::Runner(e.to_string()))?;
+        .build_runner()
+        .map_err(|source| FlightError::Runner { source })?;
     let mut trajectory = trajectory_rate_hz.map(Trajectory::new);
     let summary = runner.fly_recorded(
         &request.spec,

@@ -1,6 +1,7 @@
 //! [`OptionError`]: which option is wrong and how, rendered with the option
 //! written as an `rpas` flag or as a keyword.
 
+use mission_sim::SimError;
 use rcp_metrics::Compact;
 
 use super::SimOptions;
@@ -44,14 +45,36 @@ pub enum Problem {
     Unknown,
 }
 
-/// A bad option: which one, and what is wrong.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{}", self.render(Style::Keyword))]
+/// A bad option: which one, and what is wrong. Its message is
+/// [`OptionError::render`] in the keyword style; its
+/// [`source`](std::error::Error::source) is the simulator's error it
+/// translates, if any.
+#[derive(Debug, Clone, PartialEq)]
 pub struct OptionError {
     /// The option's name (`lost_link`).
     pub option: String,
     /// What is wrong.
     pub problem: Problem,
+    /// The simulator's error this one translates (a setting the
+    /// simulator refused, named by its field there), if any. Boxed: it is
+    /// larger than the rest of the error.
+    pub source: Option<Box<SimError>>,
+}
+
+impl std::fmt::Display for OptionError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.render(Style::Keyword))
+    }
+}
+
+/// Written by hand rather than derived: `source()` returns the boxed
+/// [`SimError`] itself (so that it downcasts to `SimError`), not its box.
+impl std::error::Error for OptionError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        self.source
+            .as_deref()
+            .map(|e| e as &(dyn std::error::Error + 'static))
+    }
 }
 
 /// How an option's name is written in a message.
@@ -76,6 +99,15 @@ impl OptionError {
         Self {
             option: option.to_string(),
             problem,
+            source: None,
+        }
+    }
+
+    /// The same error, caused by the simulator's `source`.
+    pub(super) fn caused_by(self, source: SimError) -> Self {
+        Self {
+            source: Some(Box::new(source)),
+            ..self
         }
     }
 

@@ -35,19 +35,22 @@ impl SimOptions {
         if let Some(n) = self.max_steps {
             s.max_steps = n;
         }
-        s.validate().map_err(|e| match e {
-            SimError::Setting {
-                field,
-                value,
-                allowed,
-            } => OptionError::range(option_of(field), value, allowed),
-            other => OptionError::new(
-                "settings",
-                Problem::Name {
-                    value: other.to_string(),
-                    allowed: "valid settings",
-                },
-            ),
+        s.validate().map_err(|e| {
+            match &e {
+                SimError::Setting {
+                    field,
+                    value,
+                    allowed,
+                } => OptionError::range(option_of(field), *value, allowed),
+                other => OptionError::new(
+                    "settings",
+                    Problem::Name {
+                        value: other.to_string(),
+                        allowed: "valid settings",
+                    },
+                ),
+            }
+            .caused_by(e)
         })?;
         Ok(s)
     }

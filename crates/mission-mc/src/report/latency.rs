@@ -14,7 +14,7 @@ use rayon::prelude::*;
 
 use super::{Figure, OutcomeRun, ReportError};
 use crate::plot::{FlightFrame, ScanMarker, ScanSeries, flight_figure, latency_scan_plot};
-use crate::sweep::{RunnerFactory, SampleSpec, SimRunnerFactory};
+use crate::sweep::{SampleSpec, SimRunnerFactory};
 
 /// The fraction of the flight at a limit above which an actuator counts as
 /// saturating.
@@ -51,11 +51,9 @@ pub fn latency_scan(
     eps_s
         .par_iter()
         .map_init(
-            || f.build().map_err(|e| ReportError::Fly(e.to_string())),
+            || f.build_runner(),
             |runner, &eps| {
-                let runner = runner
-                    .as_mut()
-                    .map_err(|e| ReportError::Fly(e.to_string()))?;
+                let runner = runner.as_mut().map_err(|e| ReportError::from(e.clone()))?;
                 let spec = SampleSpec {
                     index: 0,
                     p_a: 1.0,
@@ -107,15 +105,14 @@ pub fn linear_margins(factory: &SimRunnerFactory) -> Result<LinearMargins, Repor
     let m = &factory.mission;
     let gains: LqrGains = m.controller.gains;
     let at = |settings: DesignSettings| -> Result<InnerLoopMargins, ReportError> {
-        let d = design(&settings)
-            .map_err(|e| ReportError::Fly(format!("trim for the margins: {e}")))?;
+        let d = design(&settings).map_err(|e| ReportError::fly(Some("trim for the margins"), e))?;
         inner_loop_margins(
             &d.linear,
             d.equilibrium.x[idx::ALPHA],
             &gains,
             &MarginSettings::default(),
         )
-        .map_err(|e| ReportError::Fly(format!("margins: {e}")))
+        .map_err(|e| ReportError::fly(Some("margins"), e))
     };
     let (vt, alt) = (m.initial_state[idx::VT], m.initial_state[idx::ALT]);
     Ok(LinearMargins {
@@ -235,9 +232,7 @@ pub fn example_flights(
             "the first departure from the envelope",
         ),
     ];
-    let mut runner = factory
-        .build()
-        .map_err(|e| ReportError::Fly(e.to_string()))?;
+    let mut runner = factory.build_runner()?;
     let mission = &factory.mission;
     let wps: Vec<(f64, f64, f64)> = mission
         .waypoints

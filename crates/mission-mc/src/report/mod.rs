@@ -36,7 +36,7 @@ use crate::envelope::{
     EnvelopeError, EnvelopeReport, EnvelopeSettings, build_report, write_report,
 };
 use crate::plot::{PlotError, Track, track_figure};
-use crate::sweep::{Manifest, RunnerFactory, SampleSpec, SimRunnerFactory, read_sweep};
+use crate::sweep::{Manifest, SampleSpec, SimRunnerFactory, read_sweep};
 
 /// The warning printed on figures and pages of a test-double sweep.
 pub const TEST_DOUBLE_NOTE: &str = "SYNTHETIC TEST DOUBLE - not simulation results";
@@ -60,9 +60,20 @@ pub enum ReportError {
     /// Drawing a figure failed.
     #[error(transparent)]
     Plot(#[from] PlotError),
-    /// A trajectory could not be flown.
-    #[error("flying an example trajectory: {0}")]
-    Fly(String),
+    /// A trajectory could not be flown, or the margins it is read against
+    /// could not be computed; the cause is the error's source.
+    #[error(
+        "flying an example trajectory{}",
+        step.map(|s| format!(": {s}")).unwrap_or_default()
+    )]
+    Fly {
+        /// What failed, where more than the flight (`trim for the
+        /// margins`, `margins`).
+        step: Option<&'static str>,
+        /// The cause: the simulator's [`SimError`], or the design's or the
+        /// margin analysis's error.
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
     /// The sweep's manifest records a link family that cannot be rebuilt.
     #[error(
         "the manifest's {field} = {} is not a valid link family",
@@ -76,9 +87,23 @@ pub enum ReportError {
     },
 }
 
+impl ReportError {
+    /// [`ReportError::Fly`] caused by `source` at `step` (`None`: the
+    /// flight itself).
+    pub(crate) fn fly(
+        step: Option<&'static str>,
+        source: impl Into<Box<dyn std::error::Error + Send + Sync>>,
+    ) -> Self {
+        Self::Fly {
+            step,
+            source: source.into(),
+        }
+    }
+}
+
 impl From<SimError> for ReportError {
     fn from(e: SimError) -> Self {
-        Self::Fly(e.to_string())
+        Self::fly(None, e)
     }
 }
 
@@ -145,9 +170,7 @@ pub fn fly_tracks(
     pairs: &[(f64, f64)],
     seed: u64,
 ) -> Result<Vec<Track>, ReportError> {
-    let mut runner = factory
-        .build()
-        .map_err(|e| ReportError::Fly(e.to_string()))?;
+    let mut runner = factory.build_runner()?;
     let mut tracks = Vec::new();
     for &(p_a, eps_s) in pairs {
         let spec = SampleSpec {

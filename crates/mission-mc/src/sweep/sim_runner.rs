@@ -135,6 +135,33 @@ impl SimRunnerFactory {
             _ => None,
         }
     }
+
+    /// Builds one runner, with the simulator's error type
+    /// ([`RunnerFactory::build`] returns the same error boxed).
+    ///
+    /// # Errors
+    /// [`SimError::Setting`] naming `min_altitude_rate_hz` or a simulator
+    /// setting out of range; [`SimError::Autopilot`] for bad waypoints.
+    pub fn build_runner(&self) -> Result<SimRunner, SimError> {
+        if !(self.min_altitude_rate_hz.is_finite()
+            && self.min_altitude_rate_hz > 0.0
+            && self.min_altitude_rate_hz <= 1000.0)
+        {
+            return Err(SimError::Setting {
+                field: "min_altitude_rate_hz",
+                value: self.min_altitude_rate_hz,
+                allowed: "in (0, 1000] Hz",
+            });
+        }
+        let sim = Simulator::new(&self.mission, self.settings)?;
+        Ok(SimRunner {
+            sim,
+            latency: self.latency,
+            link_family: self.settings.link_family,
+            alt_floor_ft: self.mission.envelope.alt_min_ft,
+            trajectory: Trajectory::new(self.min_altitude_rate_hz),
+        })
+    }
 }
 
 /// A short stable digest (64-bit FNV-1a, hex) of the mission's full
@@ -165,24 +192,7 @@ impl RunnerFactory for SimRunnerFactory {
     type Runner = SimRunner;
 
     fn build(&self) -> Result<SimRunner, RunnerError> {
-        if !(self.min_altitude_rate_hz.is_finite()
-            && self.min_altitude_rate_hz > 0.0
-            && self.min_altitude_rate_hz <= 1000.0)
-        {
-            return Err(Box::new(SimError::Setting {
-                field: "min_altitude_rate_hz",
-                value: self.min_altitude_rate_hz,
-                allowed: "in (0, 1000] Hz",
-            }));
-        }
-        let sim = Simulator::new(&self.mission, self.settings)?;
-        Ok(SimRunner {
-            sim,
-            latency: self.latency,
-            link_family: self.settings.link_family,
-            alt_floor_ft: self.mission.envelope.alt_min_ft,
-            trajectory: Trajectory::new(self.min_altitude_rate_hz),
-        })
+        Ok(self.build_runner()?)
     }
 
     fn describe(&self) -> serde_json::Value {

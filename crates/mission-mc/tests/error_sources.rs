@@ -1,0 +1,82 @@
+//! Regression tests of issue 22, part 3: errors that translate another
+//! error keep it as their source (`std::error::Error::source` returns it,
+//! and it downcasts to its type), with the same message as before.
+
+use std::error::Error as _;
+
+use mission_mc::flight::{FlightError, FlightRequest, fly};
+use mission_mc::options::SimOptions;
+use mission_mc::sweep::SimRunnerFactory;
+use mission_sim::{Mission, SimError};
+
+/// A factory whose runner cannot be built (`min_altitude_rate_hz = 0`).
+fn unbuildable() -> SimRunnerFactory {
+    SimRunnerFactory {
+        min_altitude_rate_hz: 0.0,
+        ..SimRunnerFactory::new(Mission::paper_s2())
+    }
+}
+
+#[test]
+fn a_flight_error_keeps_the_simulators_error_as_its_source() {
+    let request = FlightRequest::new(unbuildable(), 1.0, 0.0, 0, 0).unwrap();
+    let err = fly(&request, None).unwrap_err();
+    assert!(matches!(err, FlightError::Runner { .. }), "{err}");
+    let source = err.source().expect("a source");
+    let sim = source.downcast_ref::<SimError>().expect("a SimError");
+    assert!(
+        matches!(
+            sim,
+            SimError::Setting {
+                field: "min_altitude_rate_hz",
+                ..
+            }
+        ),
+        "{sim}"
+    );
+    // The message is the simulator's, as before.
+    assert_eq!(
+        err.to_string(),
+        "`min_altitude_rate_hz` must be in (0, 1000] Hz, got 0"
+    );
+}
+
+#[test]
+fn an_option_error_keeps_the_simulators_error_as_its_source() {
+    let options = SimOptions {
+        rtol: Some(0.5),
+        ..SimOptions::default()
+    };
+    let err = options.factory(Mission::paper_s2()).unwrap_err();
+    assert_eq!(err.to_string(), "rtol must be in [1e-14, 0.1], got 0.5");
+    let sim = err
+        .source()
+        .and_then(|s| s.downcast_ref::<SimError>())
+        .expect("a SimError source");
+    assert!(matches!(sim, SimError::Setting { .. }), "{sim}");
+}
+
+#[cfg(feature = "figures")]
+#[test]
+fn a_report_error_keeps_its_cause_as_its_source_and_its_text() {
+    use mission_mc::report::{ReportError, fly_tracks};
+
+    let err = fly_tracks(&unbuildable(), &[(1.0, 0.0)], 0).unwrap_err();
+    assert!(matches!(err, ReportError::Fly { .. }), "{err}");
+    let sim = err
+        .source()
+        .and_then(|s| s.downcast_ref::<SimError>())
+        .expect("a SimError source");
+    assert!(matches!(sim, SimError::Setting { .. }), "{sim}");
+    // The program prints the chain: the same text as before.
+    let mut chain = err.to_string();
+    let mut cause = err.source();
+    while let Some(c) = cause {
+        chain.push_str(&format!(": {c}"));
+        cause = c.source();
+    }
+    assert_eq!(
+        chain,
+        "flying an example trajectory: `min_altitude_rate_hz` must be in (0, 1000] Hz, got 0"
+    );
+}
