@@ -16,6 +16,7 @@ use serde::{Deserialize, Serialize};
 use super::RunnerFactory;
 use super::design::Design;
 use super::error::SweepError;
+use super::lock::SweepLock;
 use super::manifest::{
     FORMAT, MANIFEST_FILE, Manifest, SweepFingerprint, Timing, first_difference,
 };
@@ -219,8 +220,12 @@ pub struct SweepOutcome {
 /// first setting that differs. Without `resume`, a directory that already
 /// holds a sweep is refused ([`SweepError::AlreadyExists`]).
 ///
+/// The directory is locked ([`SweepLock`]) from before its manifest is read
+/// until the call returns.
+///
 /// # Errors
-/// Settings errors naming the flag, [`SweepError::Runner`] with the
+/// Settings errors naming the flag, [`SweepError::Locked`] naming the
+/// process that holds the directory, [`SweepError::Runner`] with the
 /// sample's index, and I/O or Parquet errors naming the file.
 pub fn run_sweep<F: RunnerFactory>(
     dir: &Path,
@@ -234,6 +239,8 @@ pub fn run_sweep<F: RunnerFactory>(
     let sampler = settings.design.sampler()?;
     let fingerprint = fingerprint_of(settings, factory, mission);
     let sweep_id = fingerprint.sweep_id();
+    // Held until this function returns, whatever it returns.
+    let _lock = SweepLock::acquire(dir)?;
     let chunks_dir = dir.join(CHUNKS_DIR);
     std::fs::create_dir_all(&chunks_dir).map_err(SweepError::io(&chunks_dir))?;
     let mut timing = prior_timing(dir, &fingerprint, &sweep_id, settings.shard, resume)?;
@@ -245,8 +252,12 @@ pub fn run_sweep<F: RunnerFactory>(
         .build()
         .map_err(|e| SweepError::ThreadPool(e.to_string()))?;
     let n_workers = pool.current_num_threads().max(1);
-    timing.threads = n_workers;
-    timing.sessions += 1;
+    // A resume that finds every chunk on disk runs nothing: it is not a
+    // session (the manifest and `rpas status` count the sessions that ran).
+    if !plan.todo.is_empty() {
+        timing.threads = n_workers;
+        timing.sessions += 1;
+    }
     let mut manifest = opening_manifest(fingerprint, &sweep_id, settings.shard, timing, &plan);
     manifest.write(dir)?;
 
@@ -323,6 +334,7 @@ fn prior_timing(
             if !resume {
                 return Err(SweepError::AlreadyExists {
                     dir: dir.to_path_buf(),
+                    resumable: true,
                 });
             }
             check_same_sweep(dir, &old, fingerprint, sweep_id, shard)?;
@@ -336,6 +348,7 @@ fn prior_timing(
             if !list_chunks(dir)?.is_empty() {
                 return Err(SweepError::AlreadyExists {
                     dir: dir.to_path_buf(),
+                    resumable: true,
                 });
             }
         }
@@ -345,7 +358,7 @@ fn prior_timing(
 
 /// The manifest written before any sample runs: the sweep's identity, the
 /// shard, the chunks found on disk and `timing` (already counting this
-/// session).
+/// session, if it has chunks to run).
 fn opening_manifest(
     fingerprint: SweepFingerprint,
     sweep_id: &str,

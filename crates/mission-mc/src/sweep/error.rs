@@ -30,14 +30,44 @@ pub enum SweepError {
         /// What it must be.
         problem: &'static str,
     },
-    /// The output directory already holds a sweep and `resume` was not asked.
+    /// The output directory already holds a sweep: `resume` was not asked
+    /// of a sweep, or it is the output of a merge (which always writes a new
+    /// sweep).
     #[error(
-        "{} already holds a sweep (pass --resume to continue it, or choose another --out)",
-        dir.display()
+        "{} already holds a sweep ({})",
+        dir.display(),
+        if *resumable {
+            "pass --resume to continue it, or choose another --out"
+        } else {
+            "a merge writes a new sweep: choose another --out, or remove the directory first"
+        }
     )]
     AlreadyExists {
         /// The directory.
         dir: PathBuf,
+        /// Whether a resume would continue it (`false` for the output of
+        /// a merge, which has no resume).
+        resumable: bool,
+    },
+    /// Another process (or another [`super::SweepLock`] of this one) is
+    /// sweeping, resuming or merging into the directory.
+    #[error(
+        "{} is in use by {}; wait for it to finish or stop it (its lock on {} is released when it exits)",
+        dir.display(),
+        holder.as_ref().map_or_else(
+            || "another process (which has not yet written its name)".to_string(),
+            |h| format!("another process: {h}")
+        ),
+        lock_file.display()
+    )]
+    Locked {
+        /// The sweep directory.
+        dir: PathBuf,
+        /// Its lock file ([`super::LOCK_FILE`]).
+        lock_file: PathBuf,
+        /// Who holds the lock, as the lock file records it (`None` if it
+        /// cannot be read yet).
+        holder: Option<super::LockHolder>,
     },
     /// The caller stopped the sweep ([`super::Progress::cancelled`]): the
     /// chunks written are on disk and a resume continues it.

@@ -66,7 +66,8 @@ pub struct Timing {
     pub samples_per_s: f64,
     /// Worker threads of the last session.
     pub threads: usize,
-    /// Number of sessions (1 + number of resumes).
+    /// Number of sessions that had chunks to run (1 + number of resumes;
+    /// a resume of a complete sweep or shard is not counted).
     pub sessions: u32,
 }
 

@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use super::driver::Shard;
 use super::error::SweepError;
+use super::lock::SweepLock;
 use super::manifest::{MANIFEST_FILE, Manifest, first_difference, tmp_path};
 use super::store::{CHUNKS_DIR, chunk_file_name, list_chunks, read_chunk_meta};
 
@@ -15,13 +16,15 @@ use super::store::{CHUNKS_DIR, chunk_file_name, list_chunks, read_chunk_meta};
 /// shard `1..=M` is given exactly once and is complete, and that every chunk
 /// file holds the chunk its name says and belongs to its shard. Chunk files
 /// are copied (through a temporary file and a rename); the shards are left
-/// untouched. Returns the merged manifest.
+/// untouched. Returns the merged manifest. `out` is locked ([`SweepLock`])
+/// while the chunks and the manifest are written.
 ///
 /// # Errors
 /// [`SweepError::Mismatch`], [`SweepError::MissingShard`],
 /// [`SweepError::DuplicateShard`], [`SweepError::MissingChunk`],
 /// [`SweepError::BadChunk`], [`SweepError::AlreadyExists`] if `out` holds a
-/// sweep, and I/O errors naming the file.
+/// sweep, [`SweepError::Locked`] naming the process that holds `out`, and
+/// I/O errors naming the file.
 pub fn merge_shards(shards: &[PathBuf], out: &Path) -> Result<Manifest, SweepError> {
     let Some(first_dir) = shards.first() else {
         return Err(SweepError::OutOfRange {
@@ -30,11 +33,7 @@ pub fn merge_shards(shards: &[PathBuf], out: &Path) -> Result<Manifest, SweepErr
             allowed: "at least one shard directory",
         });
     };
-    if out.join(MANIFEST_FILE).exists() {
-        return Err(SweepError::AlreadyExists {
-            dir: out.to_path_buf(),
-        });
-    }
+    refuse_existing(out)?;
     let first = Manifest::read(first_dir)?;
     let manifests = read_shard_manifests(shards, &first)?;
     // Every chunk, from the shard that owns it, checked before anything is
@@ -45,10 +44,26 @@ pub fn merge_shards(shards: &[PathBuf], out: &Path) -> Result<Manifest, SweepErr
         sources.extend(shard_chunks(dir, m, &first.sweep_id, n_chunks)?);
     }
     sources.sort_unstable_by_key(|(c, _)| *c);
+    // Checked again under the lock: another merge may have written `out`
+    // since.
+    let _lock = SweepLock::acquire(out)?;
+    refuse_existing(out)?;
     copy_chunks(&sources, out)?;
     let merged = merged_manifest(&first, &manifests, n_chunks);
     merged.write(out)?;
     Ok(merged)
+}
+
+/// [`SweepError::AlreadyExists`] if `out` holds a sweep (a merge writes a
+/// new one).
+fn refuse_existing(out: &Path) -> Result<(), SweepError> {
+    if out.join(MANIFEST_FILE).exists() {
+        return Err(SweepError::AlreadyExists {
+            dir: out.to_path_buf(),
+            resumable: false,
+        });
+    }
+    Ok(())
 }
 
 /// Reads the manifest of every shard directory in `shards` and checks that

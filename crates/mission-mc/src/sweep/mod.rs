@@ -14,7 +14,10 @@
 //! Results are written in chunks of [`SweepSettings::chunk_size`] samples,
 //! `DIR/chunks/chunk-NNNNNNNN.parquet`, each written to a temporary file and
 //! renamed into place once complete; `DIR/manifest.json` records the
-//! settings, the runner's settings, the version and the timing.
+//! settings, the runner's settings, the version and the timing. One process
+//! at a time sweeps, resumes or merges into a directory: it holds the
+//! advisory lock `DIR/.lock` meanwhile ([`SweepLock`]), and a second one is
+//! refused with [`SweepError::Locked`] naming the holder.
 //!
 //! A shard is chosen by `K/M` or, in a Slurm job-array task, by
 //! [`Shard::from_slurm_env`]; [`sweep_status`] reads the progress of a
@@ -48,6 +51,7 @@ mod compare;
 mod design;
 mod driver;
 mod error;
+mod lock;
 mod manifest;
 mod merge;
 mod replay;
@@ -60,6 +64,7 @@ pub use compare::{RowDifference, SweepComparison, compare_sweeps};
 pub use design::{Design, GridDesign, UniformDesign};
 pub use driver::{NoProgress, Progress, Shard, SweepOutcome, SweepSettings, run_sweep};
 pub use error::SweepError;
+pub use lock::{LOCK_FILE, LockHolder, SweepLock};
 pub use manifest::{MANIFEST_FILE, Manifest, SweepFingerprint, Timing};
 pub use merge::merge_shards;
 pub use sim_runner::{LatencySplit, SimRunner, SimRunnerFactory};
