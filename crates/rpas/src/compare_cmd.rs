@@ -8,6 +8,8 @@ use clap::Args;
 use mission_mc::sweep::compare_sweeps;
 use serde_json::json;
 
+use crate::output::outln;
+
 /// Flags of `rpas compare`.
 #[derive(Debug, Args)]
 pub(crate) struct CompareArgs {
@@ -51,7 +53,7 @@ pub(crate) fn run(args: &CompareArgs) -> Result<()> {
             .first_difference
             .as_ref()
             .map(|d| json!({ "row": d.row, "field": d.field, "left": d.left, "right": d.right }));
-        println!(
+        outln!(
             "{}",
             json!({
                 "identical": c.identical(),
@@ -61,28 +63,34 @@ pub(crate) fn run(args: &CompareArgs) -> Result<()> {
                 "first_difference": difference,
                 "fingerprint_difference": fingerprint,
             })
-        );
+        )?;
     } else {
         if c.identical() {
-            println!(
+            outln!(
                 "identical: {} rows, every column bit for bit",
                 c.rows_compared
-            );
+            )?;
         } else if let Some(d) = &c.first_difference {
-            println!(
+            outln!(
                 "differ: row {} {}: {} (left) vs {} (right); {} rows compared",
-                d.row, d.field, d.left, d.right, c.rows_compared
-            );
+                d.row,
+                d.field,
+                d.left,
+                d.right,
+                c.rows_compared
+            )?;
         } else {
-            println!(
+            outln!(
                 "differ: {} rows (left) vs {} (right); the first {} are identical",
-                c.left_rows, c.right_rows, c.rows_compared
-            );
+                c.left_rows,
+                c.right_rows,
+                c.rows_compared
+            )?;
         }
         match &c.fingerprint_difference {
-            None => println!("same sweep settings (fingerprint)"),
+            None => outln!("same sweep settings (fingerprint)")?,
             Some((field, l, r)) => {
-                println!("settings differ: {field} = {l} (left) vs {r} (right)");
+                outln!("settings differ: {field} = {l} (left) vs {r} (right)")?;
             }
         }
     }

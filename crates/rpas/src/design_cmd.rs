@@ -7,6 +7,8 @@ use f16_control::{DesignSettings, LqrWeights, design};
 use f16_dynamics::{AeroModel, F16, F16Settings, TrimCondition, TrimSettings, TrimTarget, trim};
 use serde_json::json;
 
+use crate::output::outln;
+
 fn parse_aero(s: &str) -> std::result::Result<AeroModel, String> {
     s.parse::<AeroModel>()
         .map_err(|_| format!("expected `stevens`, `stevens-nasa` or `morelli`, got `{s}`"))
@@ -130,30 +132,34 @@ pub(crate) fn run_trim(args: &TrimArgs) -> Result<()> {
             "iterations": t.iterations,
             "active_bounds": t.active_bounds,
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?)?;
     } else {
-        println!(
+        outln!(
             "Trim of the F-16 ({} aerodynamics) at {} ft/s, {} ft, {:?}",
-            p.aero, p.vt, p.alt, condition
-        );
-        println!("  data        {}", p.aero.description());
-        println!(
+            p.aero,
+            p.vt,
+            p.alt,
+            condition
+        )?;
+        outln!("  data        {}", p.aero.description())?;
+        outln!(
             "  alpha       {:>16.10} rad ({:.6} deg)",
             s.alpha_rad,
             s.alpha_rad.to_degrees()
-        );
-        println!("  beta        {:>16.10} rad", s.beta_rad);
-        println!("  phi         {:>16.10} rad", s.phi_rad);
-        println!("  theta       {:>16.10} rad", s.theta_rad);
-        println!("  throttle    {:>16.10}", c.throttle);
-        println!("  elevator    {:>16.10} deg", c.elevator_deg);
-        println!("  aileron     {:>16.10} deg", c.aileron_deg);
-        println!("  rudder      {:>16.10} deg", c.rudder_deg);
-        println!("  power       {:>16.10} %", s.power);
-        println!(
+        )?;
+        outln!("  beta        {:>16.10} rad", s.beta_rad)?;
+        outln!("  phi         {:>16.10} rad", s.phi_rad)?;
+        outln!("  theta       {:>16.10} rad", s.theta_rad)?;
+        outln!("  throttle    {:>16.10}", c.throttle)?;
+        outln!("  elevator    {:>16.10} deg", c.elevator_deg)?;
+        outln!("  aileron     {:>16.10} deg", c.aileron_deg)?;
+        outln!("  rudder      {:>16.10} deg", c.rudder_deg)?;
+        outln!("  power       {:>16.10} %", s.power)?;
+        outln!(
             "  residual    {:>16.3e} after {} iterations",
-            t.residual_norm, t.iterations
-        );
+            t.residual_norm,
+            t.iterations
+        )?;
     }
     Ok(())
 }
@@ -249,23 +255,26 @@ pub(crate) fn run_lqr(args: &LqrArgs) -> Result<()> {
             "riccati_relative_residual_long": d.longitudinal.relative_residual,
             "riccati_relative_residual_lat": d.lateral.relative_residual,
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?)?;
     } else {
-        println!(
+        outln!(
             "LQR inner loop designed at {} ft/s, {} ft ({} aerodynamics)",
-            p.vt, p.alt, p.aero
-        );
-        println!("  data: {}", p.aero.description());
-        println!("  K_long (elevator deg per alpha rad, q rad/s, int_e_Nz g s):");
-        println!("    {:?}", d.gains.k_long);
-        println!("  K_lat (aileron, rudder deg per beta, p, r, int_e_ps, int_e_Nyr):");
+            p.vt,
+            p.alt,
+            p.aero
+        )?;
+        outln!("  data: {}", p.aero.description())?;
+        outln!("  K_long (elevator deg per alpha rad, q rad/s, int_e_Nz g s):")?;
+        outln!("    {:?}", d.gains.k_long)?;
+        outln!("  K_lat (aileron, rudder deg per beta, p, r, int_e_ps, int_e_Nyr):")?;
         for row in &d.gains.k_lat {
-            println!("    {row:?}");
+            outln!("    {row:?}")?;
         }
-        println!(
+        outln!(
             "  Riccati relative residuals {:.1e} (long), {:.1e} (lat)",
-            d.longitudinal.relative_residual, d.lateral.relative_residual
-        );
+            d.longitudinal.relative_residual,
+            d.lateral.relative_residual
+        )?;
     }
     Ok(())
 }

@@ -8,6 +8,8 @@ use mission_mc::envelope::{EnvelopeReport, EnvelopeSettings};
 use mission_mc::report::{self, Figure};
 use mission_mc::surface::SurfaceSettings;
 
+use crate::output::errln;
+
 /// Flags of the envelope analysis shared by `rpas envelope` and `rpas report`.
 #[derive(Debug, Clone, Args)]
 pub(crate) struct EnvelopeFlags {
@@ -46,6 +48,11 @@ pub(crate) struct EnvelopeFlags {
 }
 
 impl EnvelopeFlags {
+    /// Checks the flags (before any sweep is read or run).
+    pub(crate) fn validate(&self) -> Result<()> {
+        Ok(self.settings().validate()?)
+    }
+
     /// The envelope settings of these flags (the link family is the
     /// sweep's own, set when the sweep is read).
     fn settings(&self) -> EnvelopeSettings {
@@ -102,7 +109,7 @@ pub(crate) fn run(args: &EnvelopeArgs) -> Result<()> {
         .clone()
         .unwrap_or_else(|| args.dir.join("envelope"));
     let (report, figs) = envelope_dir(&args.dir, &out, &args.flags, !args.no_figures, "sweep")?;
-    eprintln!(
+    errln!(
         "envelope of sweep {}: {} runs, success {:.2}% [{:.2}, {:.2}], {} figures in {}",
         report.sweep_id,
         report.runs,
@@ -111,11 +118,11 @@ pub(crate) fn run(args: &EnvelopeArgs) -> Result<()> {
         100.0 * report.success_rate_ci.1,
         figs.len(),
         out.display()
-    );
+    )?;
     if report.test_double {
-        eprintln!(
+        errln!(
             "note: this sweep ran the synthetic test double; its envelopes are not simulation results"
-        );
+        )?;
     }
     Ok(())
 }

@@ -7,13 +7,14 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use mission_mc::flight::{FlightRequest, Flown, configuration, flight_json, fly};
+use mission_mc::flight::{FlightError, FlightRequest, Flown, configuration, flight_json, fly};
 use mission_mc::plot::{FlightFrame, flight_figure};
-use mission_mc::sweep::{RunnerFactory, SampleResult, SimRunner, SimRunnerFactory, read_row};
+use mission_mc::sweep::{SampleResult, SimRunner, SimRunnerFactory, read_row};
 use mission_sim::{Outcome, SimSettings, Trajectory};
 use serde_json::{Value, json};
 
 use crate::fly_output::{self, TrajectoryFormat};
+use crate::output::{errln, outln};
 use crate::sim_args::SimArgs;
 
 /// Flags of `rpas fly`.
@@ -199,24 +200,25 @@ fn replay_row(flight: &Flight) -> Result<Option<SampleResult>> {
     if flight.row.is_none() {
         return Ok(None);
     }
-    let mut runner: SimRunner = flight
-        .request
-        .factory
-        .build()
-        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let mut runner: SimRunner = flight.request.factory.build_runner()?;
     let s = runner.fly_summary(&flight.request.spec)?;
     Ok(Some(runner.result_of(&s)))
 }
 
 pub(crate) fn run(args: &FlyArgs) -> Result<()> {
+    // The output flags first: nothing is read or flown for a bad one.
+    let out = outputs(args)?;
     let flight = match &args.from_sweep {
         Some(dir) => flight_of_sweep(args, dir)?,
         None => flight_of_flags(args)?,
     };
-    let out = outputs(args)?;
     let record = (out.trajectory.is_some() || out.plot.is_some()).then_some(args.rate);
     let replayed_row = replay_row(&flight)?;
-    let flown = fly(&flight.request, record)?;
+    let flown = fly(&flight.request, record).map_err(|e| match e {
+        // Its message is the simulator's: report that error alone, once.
+        FlightError::Runner { source } => anyhow::Error::new(source),
+        other => anyhow::Error::new(other),
+    })?;
     if let (Some((path, format)), Some(t)) = (&out.trajectory, &flown.trajectory) {
         match format {
             TrajectoryFormat::Csv => write_csv(path, t)?,
@@ -231,11 +233,11 @@ pub(crate) fn run(args: &FlyArgs) -> Result<()> {
         _ => None,
     };
     if let Some((dir, _, false)) = row_check {
-        eprintln!(
+        errln!(
             "warning: sample {} flown again differs from its row in {}",
             flight.request.spec.index,
             dir.display()
-        );
+        )?;
     }
     if args.json {
         let mut v = flight_json(&flight.request, &flown);
@@ -248,11 +250,11 @@ pub(crate) fn run(args: &FlyArgs) -> Result<()> {
                 "row_matches": matches,
             });
         }
-        println!("{v}");
+        outln!("{v}")?;
     } else {
-        print_text(&flight, &flown);
+        print_text(&flight, &flown)?;
         if let Some((dir, _, matches)) = row_check {
-            println!(
+            outln!(
                 "sweep row      sample {} of {}: {}",
                 flight.request.spec.index,
                 dir.display(),
@@ -261,7 +263,7 @@ pub(crate) fn run(args: &FlyArgs) -> Result<()> {
                 } else {
                     "DIFFERS from the stored row"
                 }
-            );
+            )?;
         }
     }
     Ok(())
@@ -334,28 +336,28 @@ fn row_json(r: &SampleResult) -> Value {
     })
 }
 
-fn print_text(flight: &Flight, flown: &Flown) {
+fn print_text(flight: &Flight, flown: &Flown) -> Result<()> {
     let mission = &flight.request.factory.mission;
     let s = &flown.summary;
-    println!("mission        {} ({})", mission.name, mission.description);
-    println!(
+    outln!("mission        {} ({})", mission.name, mission.description)?;
+    outln!(
         "configuration  {}",
         configuration(&flight.request.factory.settings)
-    );
-    println!(
+    )?;
+    outln!(
         "link           P_A = {}, eps up {} s, eps down {} s, seed {} sample {}",
         flight.request.spec.p_a,
         flight.request.eps_up_s,
         flight.request.eps_down_s,
         flight.request.spec.master_seed,
         flight.request.spec.index
-    );
+    )?;
     match s.outcome {
         Outcome::Success { completion_time_s } => {
-            println!("outcome        success, completed at {completion_time_s:.3} s");
+            outln!("outcome        success, completed at {completion_time_s:.3} s")?;
         }
         Outcome::Failure { reason, time_s } => {
-            println!("outcome        failure at {time_s:.3} s: {reason}");
+            outln!("outcome        failure at {time_s:.3} s: {reason}")?;
         }
     }
     let list: Vec<String> = flown
@@ -363,14 +365,15 @@ fn print_text(flight: &Flight, flown: &Flown) {
         .iter()
         .map(|t| format!("{t:.3}"))
         .collect();
-    println!(
+    outln!(
         "waypoints      {}/{} captured at [{}] s",
         flown.waypoint_times_s.len(),
         mission.waypoints.len(),
         list.join(", ")
-    );
-    println!(
+    )?;
+    outln!(
         "link on        {:.1} % of the flight",
         100.0 * s.link_on_fraction
-    );
+    )?;
+    Ok(())
 }

@@ -15,8 +15,11 @@
 //! Bad flags (unknown, malformed or out of range) print a message naming the
 //! flag and the allowed range and exit with code 2; a failure of the file
 //! system (a file that cannot be read or written) exits with code 1;
-//! `rpas compare` exits with code 3 when the sweeps' rows differ.
+//! `rpas compare` exits with code 3 when the sweeps' rows differ. Output
+//! whose reader has gone (`rpas missions | head -1`) ends the program
+//! quietly with status 0.
 
+use std::io::Write;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -30,6 +33,7 @@ mod margins_cmd;
 mod margins_plot;
 mod merge_cmd;
 mod missions_cmd;
+mod output;
 mod rcp_cmd;
 mod report_cmd;
 mod sim_args;
@@ -97,10 +101,14 @@ fn main() -> ExitCode {
         Command::Envelope(args) => envelope_cmd::run(&args),
         Command::Report(args) => report_cmd::run(&args),
     };
-    match result {
+    match result.and_then(|()| output::flush_stdout()) {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader of stdout or stderr has gone (`| head -1`): nothing
+        // more can be shown, and nothing went wrong (as `rg` does).
+        Err(e) if output::is_pipe_closed(&e) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            // Nowhere left to report a failure to write to stderr.
+            let _ = writeln!(std::io::stderr(), "error: {e:#}");
             exit_code(&e)
         }
     }

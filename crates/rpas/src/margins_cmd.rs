@@ -3,7 +3,7 @@
 //! alone, the others closed), the lateral inputs delayed together and every
 //! input delayed together (see `f16_control::margins`).
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::Args;
 use f16_control::margins::{InnerLoopMargins, MarginSettings, Margins, inner_loop_margins};
 use f16_control::{DesignSettings, LqrGains, design};
@@ -11,6 +11,7 @@ use f16_dynamics::idx;
 use serde_json::{Value, json};
 
 use crate::design_cmd::{PointArgs, WeightArgs};
+use crate::output::outln;
 
 /// Flags of `rpas margins`.
 #[derive(Debug, Args)]
@@ -87,6 +88,15 @@ fn analyse(args: &MarginsArgs) -> Result<Analysis> {
 
 /// `rpas margins`.
 pub(crate) fn run(args: &MarginsArgs) -> Result<()> {
+    // Checked before the analysis (the figure's own check comes after it).
+    if let Some(path) = &args.plot {
+        let ext = std::path::Path::new(path)
+            .extension()
+            .map(|e| e.to_string_lossy().to_ascii_lowercase());
+        if !matches!(ext.as_deref(), Some("png" | "svg")) {
+            bail!("--plot: {path}: the figure must be a .png or .svg file");
+        }
+    }
     let a = analyse(args)?;
     if let Some(path) = &args.plot {
         crate::margins_plot::draw(path, &a)?;
@@ -104,22 +114,30 @@ pub(crate) fn run(args: &MarginsArgs) -> Result<()> {
         for (name, m) in a.margins.named() {
             v[name] = loop_json(m);
         }
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?)?;
         return Ok(());
     }
-    println!(
+    outln!(
         "Margins of the {} inner-loop gains at {} ft/s, {} ft ({} aerodynamics)",
-        a.gains_label, p.vt, p.alt, a.settings.aero
-    );
-    println!(
+        a.gains_label,
+        p.vt,
+        p.alt,
+        a.settings.aero
+    )?;
+    outln!(
         "  {:<9} {:>15} {:>12} {:>14} {:>14} {:>16}",
-        "loop", "delay margin", "eps margin", "phase margin", "gain margin", "crossover"
-    );
+        "loop",
+        "delay margin",
+        "eps margin",
+        "phase margin",
+        "gain margin",
+        "crossover"
+    )?;
     let opt = |v: Option<f64>, scale: f64, unit: &str| {
         v.map_or_else(|| "inf".to_string(), |x| format!("{:.1} {unit}", scale * x))
     };
     for (name, m) in a.margins.named() {
-        println!(
+        outln!(
             "  {:<9} {:>15} {:>12} {:>14} {:>14} {:>16}",
             name,
             opt(m.delay_margin_s, 1e3, "ms"),
@@ -127,10 +145,10 @@ pub(crate) fn run(args: &MarginsArgs) -> Result<()> {
             opt(m.phase_margin_deg, 1.0, "deg"),
             opt(m.gain_margin_db, 1.0, "dB"),
             opt(m.crossover_rad_s, 1.0, "rad/s"),
-        );
+        )?;
     }
-    println!(
+    outln!(
         "  (delay margin: the round-trip control delay 2 eps at which the linear closed loop becomes unstable; eps margin: half of it)"
-    );
+    )?;
     Ok(())
 }

@@ -6,6 +6,8 @@ use anyhow::{Context, Result};
 use clap::Args;
 use mission_mc::sweep::merge_shards;
 
+use crate::output::errln;
+
 /// Flags of `rpas merge`.
 #[derive(Debug, Args)]
 pub(crate) struct MergeArgs {
@@ -22,13 +24,13 @@ pub(crate) struct MergeArgs {
 pub(crate) fn run(args: &MergeArgs) -> Result<()> {
     let m = merge_shards(&args.shards, &args.out)
         .with_context(|| format!("merge into {}", args.out.display()))?;
-    eprintln!(
+    errln!(
         "merged {} shards of sweep {} ({} samples, {} chunks) into {}",
         args.shards.len(),
         m.sweep_id,
         m.fingerprint.samples,
         m.chunks_done,
         args.out.display()
-    );
+    )?;
     Ok(())
 }

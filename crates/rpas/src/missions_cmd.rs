@@ -6,6 +6,8 @@ use clap::Args;
 use mission_sim::mission::{Mission, PRESETS};
 use serde_json::json;
 
+use crate::output::{out, outln};
+
 /// Flags of `rpas missions`.
 #[derive(Debug, Args)]
 pub(crate) struct MissionsArgs {
@@ -21,7 +23,7 @@ pub(crate) struct MissionsArgs {
 pub(crate) fn run(args: &MissionsArgs) -> Result<()> {
     if let Some(name) = &args.toml {
         let m = Mission::load(name)?;
-        print!("{}", m.to_toml()?);
+        out!("{}", m.to_toml()?)?;
         return Ok(());
     }
     let mut all = Vec::new();
@@ -44,18 +46,18 @@ pub(crate) fn run(args: &MissionsArgs) -> Result<()> {
                 "arrival": m.arrival.name(),
             }));
         } else {
-            println!("{:<20} {}", m.name, m.description);
+            outln!("{:<20} {}", m.name, m.description)?;
             let wps: Vec<String> = m
                 .waypoints
                 .iter()
                 .map(|w| format!("({}, {}, {})", w.east_ft, w.north_ft, w.alt_ft))
                 .collect();
-            println!(
+            outln!(
                 "{:<20} waypoints (east, north, alt ft): {}",
                 "",
                 wps.join(" ")
-            );
-            println!(
+            )?;
+            outln!(
                 "{:<20} heading {:.4} rad, time limit {} s, default {} / {} / {} rule",
                 "",
                 m.initial_state[5],
@@ -63,11 +65,11 @@ pub(crate) fn run(args: &MissionsArgs) -> Result<()> {
                 m.autonomy.name(),
                 m.lost_link.name(),
                 m.arrival.name()
-            );
+            )?;
         }
     }
     if args.json {
-        println!("{}", serde_json::Value::Array(all));
+        outln!("{}", serde_json::Value::Array(all))?;
     }
     Ok(())
 }

@@ -7,6 +7,8 @@ use rcp_metrics::{
     Bitrate, BitratePreset, Compact, LatencyLimit, LinkFamily, Probability, Seconds,
 };
 
+use crate::output::outln;
+
 /// Flags of `rpas rcp`.
 #[derive(Debug, Args)]
 pub(crate) struct RcpArgs {
@@ -142,76 +144,79 @@ pub(crate) fn run(args: &RcpArgs) -> Result<()> {
     let q = args.query()?;
     let out = rcp_outcome(&q).map_err(|e| flag_error(&e))?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&to_json(&q, &out))?);
+        outln!("{}", serde_json::to_string_pretty(&to_json(&q, &out))?)?;
     } else {
-        print_table(args, &out);
+        print_table(args, &out)?;
     }
     Ok(())
 }
 
-fn print_table(args: &RcpArgs, out: &RcpOutcome) {
+fn print_table(args: &RcpArgs, out: &RcpOutcome) -> Result<()> {
     let r = &out.rates;
-    println!("Two-state Markov C2 link");
-    println!(
+    outln!("Two-state Markov C2 link")?;
+    outln!(
         "  availability P_A                  {:.6}",
         r.availability().get()
-    );
-    println!(
+    )?;
+    outln!(
         "  lambda_on / lambda_off            {:.6} / {:.6} 1/s",
         r.lambda_on(),
         r.lambda_off()
-    );
-    println!(
+    )?;
+    outln!(
         "  mean on / off duration            {:.4} / {:.4} s",
         r.mean_on_duration_s(),
         r.mean_off_duration_s()
-    );
-    println!(
+    )?;
+    outln!(
         "  transaction time tau_msg          {:.6} s ({} bits at {} bit/s)",
         out.tau_msg.get(),
         args.message_bits,
         args.bitrate.bits_per_s()
-    );
-    println!("  one-way latency eps               {:.6} s", out.eps.get());
-    println!(
+    )?;
+    outln!("  one-way latency eps               {:.6} s", out.eps.get())?;
+    outln!(
         "  continuity P_C(tau_msg + eps)     {:.6}",
         out.continuity.get()
-    );
-    println!(
+    )?;
+    outln!(
         "  communicability P_comm            {:.6}",
         out.communicability.get()
-    );
+    )?;
     if let Some((req, max_eps, min_pa)) = out.inverse {
         let eps = match max_eps {
             None => "unattainable (even at eps = 0)".to_owned(),
             Some(LatencyLimit::Unlimited) => "unlimited".to_owned(),
             Some(LatencyLimit::AtMost(s)) => format!("{:.6} s", s.get()),
         };
-        println!("  for P_comm >= {:.6}:", req.get());
-        println!("    largest one-way latency         {eps}");
-        println!("    smallest availability at eps    {:.6}", min_pa.get());
+        outln!("  for P_comm >= {:.6}:", req.get())?;
+        outln!("    largest one-way latency         {eps}")?;
+        outln!("    smallest availability at eps    {:.6}", min_pa.get())?;
     }
-    println!();
-    println!(
+    outln!()?;
+    outln!(
         "Compliance with {} ({}), single attempt:",
-        out.spec.name, out.spec.source
-    );
-    println!(
+        out.spec.name,
+        out.spec.source
+    )?;
+    outln!(
         "  {:<27} {:>14} {:>16}  status",
-        "criterion", "value", "requirement"
-    );
+        "criterion",
+        "value",
+        "requirement"
+    )?;
     for c in &out.report.criteria {
         let value = c
             .value
             .map_or_else(|| "-".to_owned(), |v| format!("{v:.6}"));
-        println!(
+        outln!(
             "  {:<27} {:>14} {:>2} {:>13}  {}",
             c.name,
             value,
             bound_str(c.bound),
             format!("{}", c.requirement),
             c.status.as_str()
-        );
+        )?;
     }
     let verdict = if !out.report.complies() {
         "does not comply"
@@ -220,5 +225,6 @@ fn print_table(args: &RcpArgs, out: &RcpOutcome) {
     } else {
         "complies with every assessed criterion"
     };
-    println!("  => {verdict}");
+    outln!("  => {verdict}")?;
+    Ok(())
 }

@@ -18,6 +18,7 @@ use mission_mc::sweep::{
 use mission_sim::Autonomy;
 
 use crate::envelope_cmd::{EnvelopeFlags, envelope_dir};
+use crate::output::errln;
 use crate::sweep_cmd::{Bar, DesignArgs, RunnerKind};
 
 /// Flags of `rpas report`.
@@ -93,11 +94,11 @@ fn sweep_split(
     Ok(dir)
 }
 
-/// The latency scan of both splits against the linear margins.
-fn latency_section(args: &ReportArgs) -> Result<Option<LatencySection>> {
+/// Checks `--latency-scan-max-s` and `--latency-scan-step-s`.
+fn check_latency_scan(args: &ReportArgs) -> Result<()> {
     let (max, step) = (args.latency_scan_max_s, args.latency_scan_step_s);
-    if max == 0.0 || args.design.runner != RunnerKind::Simulator {
-        return Ok(None);
+    if max == 0.0 {
+        return Ok(());
     }
     if !(max > 0.0 && max <= 10.0) {
         anyhow::bail!(
@@ -111,6 +112,31 @@ fn latency_section(args: &ReportArgs) -> Result<Option<LatencySection>> {
             rcp_metrics::Compact(step)
         );
     }
+    Ok(())
+}
+
+/// Checks every flag before anything is written or flown (a bad flag must
+/// not wait for two sweeps to be reported), and returns the sweep
+/// settings.
+fn validate(args: &ReportArgs) -> Result<SweepSettings> {
+    let settings = args.design.settings(Some(args.samples), Shard::default())?;
+    args.envelope.validate()?;
+    check_latency_scan(args)?;
+    if args.design.runner == RunnerKind::Simulator {
+        for (_, autonomy) in SPLITS {
+            factory(args, autonomy)?;
+        }
+    }
+    Ok(settings)
+}
+
+/// The latency scan of both splits against the linear margins.
+fn latency_section(args: &ReportArgs) -> Result<Option<LatencySection>> {
+    let (max, step) = (args.latency_scan_max_s, args.latency_scan_step_s);
+    if max == 0.0 || args.design.runner != RunnerKind::Simulator {
+        return Ok(None);
+    }
+    check_latency_scan(args)?;
     let n = (max / step).round();
     #[allow(
         clippy::cast_possible_truncation,
@@ -143,7 +169,7 @@ fn latency_section(args: &ReportArgs) -> Result<Option<LatencySection>> {
 /// `rpas report`.
 pub(crate) fn run(args: &ReportArgs) -> Result<()> {
     let started = Instant::now();
-    let settings = args.design.settings(Some(args.samples), Shard::default())?;
+    let settings = validate(args)?;
     std::fs::create_dir_all(&args.out).with_context(|| format!("create {}", args.out.display()))?;
     let mut sections = Vec::new();
     for split in SPLITS {
@@ -183,11 +209,11 @@ pub(crate) fn run(args: &ReportArgs) -> Result<()> {
     );
     let index = args.out.join("index.html");
     std::fs::write(&index, html).with_context(|| format!("write {}", index.display()))?;
-    eprintln!("report written to {}", index.display());
+    errln!("report written to {}", index.display())?;
     if test_double {
-        eprintln!(
+        errln!(
             "note: --runner synthetic is a test double; the report's numbers are not simulation results"
-        );
+        )?;
     }
     Ok(())
 }

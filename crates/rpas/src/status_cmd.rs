@@ -10,6 +10,8 @@ use clap::Args;
 use mission_mc::sweep::{Shard, ShardStatus, SweepStatus, sweep_status};
 use serde_json::{Value, json};
 
+use crate::output::outln;
+
 /// Flags of `rpas status`.
 #[derive(Debug, Args)]
 pub(crate) struct StatusArgs {
@@ -29,28 +31,28 @@ pub(crate) fn run(args: &StatusArgs) -> Result<()> {
     let now_s = unix_now_s();
     if args.json {
         let sweeps: Vec<Value> = groups.iter().map(|g| sweep_json(g, now_s)).collect();
-        println!("{}", json!({ "sweeps": sweeps }));
+        outln!("{}", json!({ "sweeps": sweeps }))?;
         return Ok(());
     }
     for (k, g) in groups.iter().enumerate() {
         if k > 0 {
-            println!();
+            outln!()?;
         }
-        print_table(g, now_s);
+        print_table(g, now_s)?;
     }
     Ok(())
 }
 
 /// One sweep as text: a summary and a line per shard.
-fn print_table(g: &SweepStatus, now_s: f64) {
-    println!(
+fn print_table(g: &SweepStatus, now_s: f64) -> Result<()> {
+    outln!(
         "sweep {} ({}, {} samples in {} shard{})",
         g.sweep_id,
         g.mission,
         g.samples,
         g.shard_count,
         if g.shard_count == 1 { "" } else { "s" }
-    );
+    )?;
     #[allow(clippy::cast_precision_loss)]
     let percent = 100.0 * g.samples_done() as f64 / g.samples.max(1) as f64;
     // The summed rate is that of the shards still to finish: a complete
@@ -65,17 +67,23 @@ fn print_table(g: &SweepStatus, now_s: f64) {
             shard_list(&g.incomplete())
         )
     };
-    println!(
+    outln!(
         "  {}/{} samples ({percent:.1} %), {progress}",
         g.samples_done(),
         g.samples,
-    );
-    println!(
+    )?;
+    outln!(
         "  {:<7} {:>17} {:>11} {:>10} {:>9} {:>9} {:>11}  dir",
-        "shard", "samples", "chunks", "samples/s", "ETA", "sessions", "last write"
-    );
+        "shard",
+        "samples",
+        "chunks",
+        "samples/s",
+        "ETA",
+        "sessions",
+        "last write"
+    )?;
     for s in &g.shards {
-        println!(
+        outln!(
             "  {:<7} {:>17} {:>11} {:>10} {:>9} {:>9} {:>11}  {}",
             s.shard.to_string(),
             format!("{}/{}", s.samples_done, s.samples_total),
@@ -89,15 +97,16 @@ fn print_table(g: &SweepStatus, now_s: f64) {
             s.sessions,
             format!("{} ago", duration_text(now_s - s.last_write_unix_s)),
             s.dir.display(),
-        );
+        )?;
     }
     for m in &g.missing {
-        println!(
+        outln!(
             "  {:<7} {:>17}  (no directory: not started, or not given)",
             m.to_string(),
             "-"
-        );
+        )?;
     }
+    Ok(())
 }
 
 /// One sweep as JSON.

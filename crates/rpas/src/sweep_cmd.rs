@@ -12,6 +12,7 @@ use mission_mc::sweep::{
     SyntheticRunnerFactory, UniformDesign, run_sweep,
 };
 
+use crate::output::errln;
 use crate::sim_args::SimArgs;
 
 /// Which sample design to use.
@@ -279,11 +280,11 @@ pub(crate) fn run_cmd(args: &SweepArgs) -> Result<()> {
     let from_slurm = shard_arg == ShardArg::Slurm;
     let settings = args.design.settings(args.samples, shard)?;
     if from_slurm && !args.quiet {
-        eprintln!(
+        errln!(
             "shard {shard} from the Slurm job array (SLURM_ARRAY_TASK_ID = {}); resuming {} if it holds this shard",
             std::env::var("SLURM_ARRAY_TASK_ID").unwrap_or_default(),
             args.out.display()
-        );
+        )?;
     }
     let bar = Bar::new(args.quiet, "sweep");
     let resume = args.resume || from_slurm;
@@ -295,7 +296,7 @@ pub(crate) fn run_cmd(args: &SweepArgs) -> Result<()> {
         } else {
             0.0
         };
-        eprintln!(
+        errln!(
             "sweep {} shard {shard}: {} samples run in {:.1} s ({rate:.0} samples/s), {} chunks written, {} kept; {}",
             outcome.sweep_id,
             outcome.samples_run,
@@ -307,11 +308,11 @@ pub(crate) fn run_cmd(args: &SweepArgs) -> Result<()> {
             } else {
                 "incomplete"
             },
-        );
+        )?;
         if args.design.runner == RunnerKind::Synthetic {
-            eprintln!(
+            errln!(
                 "note: --runner synthetic is a test double; its outcomes are not simulation results"
-            );
+            )?;
         }
     }
     Ok(())

@@ -133,10 +133,11 @@ pub fn link_family_of(manifest: &Manifest) -> Result<LinkFamily, ReportError> {
 /// Reads the complete sweep in `dir`, writes its envelopes (CSV, JSON) into
 /// `out` with `settings` (the link family replaced by the sweep's own) and,
 /// with `figures`, their figures; `label` names the configuration in the
-/// titles.
+/// titles. The settings are checked before the sweep is read.
 ///
 /// # Errors
-/// [`ReportError`] from reading the sweep, the envelopes or a figure.
+/// [`ReportError`] from the settings, reading the sweep, the envelopes or a
+/// figure.
 pub fn envelope_dir(
     dir: &Path,
     out: &Path,
@@ -144,12 +145,12 @@ pub fn envelope_dir(
     figures: bool,
     label: &str,
 ) -> Result<(EnvelopeReport, Vec<Figure>), ReportError> {
+    settings.validate()?;
     let (manifest, rows) = read_sweep(dir).map_err(EnvelopeError::from)?;
     let settings = EnvelopeSettings {
         link_family: link_family_of(&manifest)?,
         ..settings.clone()
     };
-    settings.validate()?;
     let report = build_report(&manifest, &rows, &settings)?;
     write_report(out, &report)?;
     let figs = if figures {
