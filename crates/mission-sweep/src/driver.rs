@@ -15,6 +15,7 @@ use crate::shard::Shard;
 use crate::RunnerFactory;
 use crate::design::Design;
 use crate::error::SweepError;
+use crate::lock::SweepLock;
 use crate::manifest::{
     FORMAT, MANIFEST_FILE, Manifest, SweepFingerprint, Timing, first_difference,
 };
@@ -163,8 +164,12 @@ pub struct SweepOutcome {
 /// first setting that differs. Without `resume`, a directory that already
 /// holds a sweep is refused ([`SweepError::AlreadyExists`]).
 ///
+/// The directory is locked ([`SweepLock`]) from before its manifest is read
+/// until the call returns.
+///
 /// # Errors
-/// Settings errors naming the flag, [`SweepError::Runner`] with the
+/// Settings errors naming the flag, [`SweepError::Locked`] naming the
+/// process that holds the directory, [`SweepError::Runner`] with the
 /// sample's index, and I/O or Parquet errors naming the file.
 pub fn run_sweep<F: RunnerFactory>(
     dir: &Path,
@@ -178,6 +183,8 @@ pub fn run_sweep<F: RunnerFactory>(
     let sampler = settings.design.sampler()?;
     let fingerprint = fingerprint_of(settings, factory, mission);
     let sweep_id = fingerprint.sweep_id();
+    // Held until this function returns, whatever it returns.
+    let _lock = SweepLock::acquire(dir)?;
     let chunks_dir = dir.join(CHUNKS_DIR);
     std::fs::create_dir_all(&chunks_dir).map_err(SweepError::io(&chunks_dir))?;
     let mut timing = prior_timing(dir, &fingerprint, &sweep_id, settings.shard, resume)?;
@@ -189,8 +196,12 @@ pub fn run_sweep<F: RunnerFactory>(
         .build()
         .map_err(|e| SweepError::ThreadPool(e.to_string()))?;
     let n_workers = pool.current_num_threads().max(1);
-    timing.threads = n_workers;
-    timing.sessions += 1;
+    // A resume that finds every chunk on disk runs nothing: it is not a
+    // session (the manifest and `rpas status` count the sessions that ran).
+    if !plan.todo.is_empty() {
+        timing.threads = n_workers;
+        timing.sessions += 1;
+    }
     let mut manifest = opening_manifest(fingerprint, &sweep_id, settings.shard, timing, &plan);
     manifest.write(dir)?;
 
@@ -267,6 +278,7 @@ fn prior_timing(
             if !resume {
                 return Err(SweepError::AlreadyExists {
                     dir: dir.to_path_buf(),
+                    resumable: true,
                 });
             }
             check_same_sweep(dir, &old, fingerprint, sweep_id, shard)?;
@@ -280,6 +292,7 @@ fn prior_timing(
             if !list_chunks(dir)?.is_empty() {
                 return Err(SweepError::AlreadyExists {
                     dir: dir.to_path_buf(),
+                    resumable: true,
                 });
             }
         }
@@ -289,7 +302,7 @@ fn prior_timing(
 
 /// The manifest written before any sample runs: the sweep's identity, the
 /// shard, the chunks found on disk and `timing` (already counting this
-/// session).
+/// session, if it has chunks to run).
 fn opening_manifest(
     fingerprint: SweepFingerprint,
     sweep_id: &str,

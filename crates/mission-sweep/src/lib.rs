@@ -23,7 +23,10 @@
 //! Results are written in chunks of [`SweepSettings::chunk_size`] samples,
 //! `DIR/chunks/chunk-NNNNNNNN.parquet`, each written to a temporary file and
 //! renamed into place once complete; `DIR/manifest.json` records the
-//! settings, the runner's settings, the version and the timing.
+//! settings, the runner's settings, the version and the timing. One process
+//! at a time sweeps, resumes or merges into a directory: it holds the
+//! advisory lock `DIR/.lock` meanwhile ([`SweepLock`]), and a second one is
+//! refused with [`SweepError::Locked`] naming the holder.
 //!
 //! A shard is chosen by `K/M` or, in a Slurm job-array task, by
 //! [`Shard::from_slurm_env`]; [`sweep_status`] reads the progress of a
@@ -61,6 +64,7 @@ mod design;
 mod driver;
 mod error;
 pub mod flight;
+mod lock;
 mod manifest;
 mod merge;
 pub mod options;
@@ -77,6 +81,7 @@ pub use compare::{RowDifference, SweepComparison, compare_sweeps};
 pub use design::{Design, GridDesign, UniformDesign};
 pub use driver::{NoProgress, Progress, SweepOutcome, SweepSettings, run_sweep};
 pub use error::SweepError;
+pub use lock::{LOCK_FILE, LockHolder, SweepLock};
 pub use manifest::{MANIFEST_FILE, Manifest, SweepFingerprint, Timing};
 pub use merge::merge_shards;
 pub use sample::{FailureKind, RunnerError, RunnerFactory, SampleResult, SampleRunner, SampleSpec};

@@ -3,5 +3,7 @@
 //! each module is a group of tests, run alone with `cargo test -p mission-sweep --test it MODULE`.
 
 mod driver;
+mod error_sources;
+mod rough_edges;
 mod sim;
 mod status;

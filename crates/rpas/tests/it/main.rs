@@ -12,4 +12,5 @@ mod cli_missions;
 mod cli_rcp;
 mod cli_report;
 mod common;
+mod rough_edges;
 mod sweep_cli;
