@@ -70,7 +70,7 @@
 //! only the sea-level Mach 1 maximum thrust sees a differing entry. The
 //! AeroBench set misses exactly those (`C_Z` by 1.0e-3 in 15 shots and
 //! 2.6e-3 in the skewed one, thrust by 1 lbf); the NASA set passes all 25
-//! (`tests/nasa_check_cases.rs`, `test_data/README.md`).
+//! (`tests/it/nasa_check_cases.rs`, `test_data/README.md`).
 //!
 //! Both sets keep the book's look-up rules, which differ from the DAVE-ML
 //! files outside the tables: the model extrapolates linearly beyond the

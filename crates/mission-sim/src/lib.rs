@@ -1,6 +1,6 @@
 //! Missions and the closed-loop F-16 simulator with the C2 link in the
 //! loop: the layer between the aircraft (`f16-dynamics`, `f16-control`),
-//! the link (`commlink`) and the Monte Carlo sweeps (`mission-mc`).
+//! the link (`commlink`) and the Monte Carlo sweeps (`mission-sweep`).
 //!
 //! # Flying a mission
 //! - [`Mission`]: initial state, waypoints, capture range, time limit,

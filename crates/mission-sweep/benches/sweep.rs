@@ -9,7 +9,7 @@
 //!   is a few random draws), i.e. the sweep machinery's cost per sample.
 //!
 //! Longer measurements (thousands of samples, a projection to the paper's
-//! size, where the time goes) are `cargo run --release -p mission-mc --bin
+//! size, where the time goes) are `cargo run --release -p rpas --bin
 //! sweep-audit -- throughput` and `-- profile`.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};

@@ -5,6 +5,9 @@
 //! the same features as any other, and CI's release builds share their
 //! artifacts. See `Cargo.toml` and `docs/ci.md`.
 //!
+//! Nothing in it is called: its effect is on Cargo's feature resolution,
+//! which `.ci/feature-sets` checks. It compiles like any crate:
+//!
 //! ```
-//! // Nothing to call: the crate's effect is on Cargo's feature resolution.
+//! extern crate rpas_workspace_hack as _;
 //! ```

@@ -13,13 +13,13 @@
 //! normal jitter, the other overtaking rules, a lost-link timeout, uplink-
 //! and downlink-only delays).
 //!
-//! Release builds fly every case (`cargo test --release -p mission-sim --test
+//! Release builds fly every case (`cargo test --release -p mission-sim --test it
 //! golden_bits`, which CI runs); debug builds fly every 9th (the whole
 //! matrix takes minutes there).
 //!
 //! The file changes only with a change that must move bits, in a commit
 //! saying why: regenerate it with `RPAS_BLESS_GOLDEN=1 cargo test --release
-//! -p mission-sim --test golden_bits` and review the diff.
+//! -p mission-sim --test it golden_bits` and review the diff.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -386,9 +386,9 @@ fn the_simulator_is_pinned_bit_for_bit() {
     let lines = fly_all(&chosen);
     if bless {
         let mut text = String::from(
-            "# Bit-level golden results of the simulator (tests/golden_bits.rs).\n\
+            "# Bit-level golden results of the simulator (tests/it/golden_bits.rs).\n\
              # Regenerate only for a change that must move bits:\n\
-             # RPAS_BLESS_GOLDEN=1 cargo test --release -p mission-sim --test golden_bits\n\
+             # RPAS_BLESS_GOLDEN=1 cargo test --release -p mission-sim --test it golden_bits\n\
              # One line per case: name TAB outcome | counters | waypoint times (| trajectory hash).\n",
         );
         for (case, line) in chosen.iter().zip(&lines) {
