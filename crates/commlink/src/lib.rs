@@ -32,6 +32,11 @@
 //!   read with zero-order hold or linear [`Interpolation`];
 //! - [`PacketChannel`], messages over a trace with a [`DeliveryRule`] and a
 //!   zero-order-hold receiver that knows the age of what it holds;
+//! - [`importance`]: the Markov link's traces under a tilt of its rates,
+//!   forced to an outage before a horizon and mixed with the nominal law,
+//!   with their likelihood ratios and the cross-entropy update of the tilt:
+//!   the link layer of failure probabilities too small for plain Monte
+//!   Carlo;
 //! - [`seed`]: every draw comes from [`substream_rng`]`(master_seed,
 //!   sample_index, substream)`, so sample `i` of a sweep is the same on any
 //!   thread, in any order.
@@ -69,6 +74,7 @@ mod channel;
 mod delay_line;
 mod error;
 mod gilbert_elliott;
+pub mod importance;
 mod latency;
 mod markov;
 mod model;
