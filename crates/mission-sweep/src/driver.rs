@@ -10,8 +10,6 @@ mod workers;
 use std::path::Path;
 use std::time::Instant;
 
-use crate::shard::Shard;
-
 use crate::RunnerFactory;
 use crate::design::Design;
 use crate::error::SweepError;
@@ -19,6 +17,7 @@ use crate::lock::SweepLock;
 use crate::manifest::{
     FORMAT, MANIFEST_FILE, Manifest, SweepFingerprint, Timing, first_difference,
 };
+use crate::shard::Shard;
 use crate::store::{CHUNKS_DIR, list_chunks};
 use resume::ResumePlan;
 use workers::{SweepJob, Tally, WorkQueue};

@@ -12,9 +12,7 @@ use mission_sweep::{
 };
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rpas-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    crate::common::scratch("rpas-test-", name)
 }
 
 fn settings(threads: usize) -> SweepSettings {

@@ -2,6 +2,7 @@
 //! instead of one per file, as ripgrep's and rust-analyzer's `tests/it` do):
 //! each module is a group of tests, run alone with `cargo test -p mission-sweep --test it MODULE`.
 
+mod common;
 mod driver;
 mod error_sources;
 mod rough_edges;

@@ -12,9 +12,7 @@ use mission_sweep::{
 };
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rpas-rough-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    crate::common::scratch("rpas-rough-", name)
 }
 
 /// 300 samples in chunks of 100.

@@ -19,9 +19,7 @@ use mission_sweep::{
 };
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rpas-simtest-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    crate::common::scratch("rpas-simtest-", name)
 }
 
 fn short_mission() -> Mission {

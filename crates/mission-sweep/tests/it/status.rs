@@ -14,9 +14,7 @@ use mission_sweep::{
 };
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rpas-status-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    crate::common::scratch("rpas-status-", name)
 }
 
 /// 1,000 samples in chunks of 100 (10 chunks); shard `k` of `m` (0-based).

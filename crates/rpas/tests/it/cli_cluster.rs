@@ -22,9 +22,7 @@ const SLURM_VARS: [&str; 5] = [
 ];
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rpas-cluster-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    crate::common::scratch("rpas-cluster-", name)
 }
 
 /// `rpas sweep` of the synthetic runner, 3,000 samples in chunks of 50,

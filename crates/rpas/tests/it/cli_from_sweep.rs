@@ -25,9 +25,7 @@ const SETTINGS: [&str; 12] = [
 ];
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rpas-from-sweep-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    crate::common::scratch("rpas-from-sweep-", name)
 }
 
 fn sweep(dir: &Path, samples: &str, extra: &[&str]) -> Vec<SampleRow> {

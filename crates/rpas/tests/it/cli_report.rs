@@ -8,9 +8,7 @@ use std::path::PathBuf;
 use crate::common::{assert_bad, rpas};
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rpas-cli-report-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    crate::common::scratch("rpas-cli-report-", name)
 }
 
 fn ok(args: &[&str]) {

@@ -12,9 +12,7 @@ use crate::common::rpas;
 use mission_sweep::SweepLock;
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rpas-rough-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    crate::common::scratch("rpas-rough-cli-", name)
 }
 
 fn stderr(out: &Output) -> String {

@@ -17,9 +17,7 @@ fn rpas(args: &[&str]) -> Output {
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("rpas-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    dir
+    crate::common::scratch("rpas-cli-", name)
 }
 
 fn key(rows: &[SampleRow]) -> Vec<(u64, u64, u64, bool, Option<u64>)> {
