@@ -53,10 +53,10 @@
 //! ```
 
 use rand::RngExt;
-use rcp_metrics::LinkRates;
+use rcp_metrics::{LinkRates, Probability};
 
 use crate::error::{LinkError, Result, seconds};
-use crate::model::fill_alternating;
+use crate::model::{LinkModel, fill_alternating};
 use crate::sampling::exponential;
 use crate::seed::SampleRng;
 use crate::trace::LinkTrace;
@@ -206,6 +206,18 @@ impl TiltedMarkov {
         self.tilt
     }
 
+    /// The forcing horizon `H` (s), if the traces are forced.
+    #[must_use]
+    pub const fn forcing_horizon_s(&self) -> Option<f64> {
+        self.forcing_horizon_s
+    }
+
+    /// The nominal law's share `alpha` of the defensive mixture.
+    #[must_use]
+    pub const fn defensive_alpha(&self) -> f64 {
+        self.defensive_alpha
+    }
+
     /// The nominal probability that no outage starts within the forcing
     /// horizon, `e^{-lambda_off H}` (`0` without forcing: every trace is
     /// sampled).
@@ -270,6 +282,24 @@ impl TiltedMarkov {
         }
         // L = 1 / (alpha + (1 - alpha) / L_Q), in log space.
         Ok(-(alpha + (1.0 - alpha) * (-log_lq).exp()).ln())
+    }
+}
+
+/// The sampler as a link a simulator can fly (its availability is the
+/// nominal link's): [`LinkModel::sample_trace_into`] is
+/// [`TiltedMarkov::sample_into`].
+impl LinkModel for TiltedMarkov {
+    fn availability(&self) -> Probability {
+        self.nominal.availability()
+    }
+
+    fn sample_trace_into(
+        &self,
+        horizon_s: f64,
+        rng: &mut SampleRng,
+        out: &mut LinkTrace,
+    ) -> Result<()> {
+        self.sample_into(horizon_s, rng, out)
     }
 }
 

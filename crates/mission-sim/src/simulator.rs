@@ -150,6 +150,13 @@ impl<G: Guidance> Simulator<G> {
         &self.captures_s
     }
 
+    /// The horizon (s) of the link traces a run samples: the time limit,
+    /// the time flown after the last capture and a second more.
+    #[must_use]
+    pub fn trace_horizon_s(&self) -> f64 {
+        self.plant.horizon_s()
+    }
+
     /// The link trace of the last run.
     #[must_use]
     pub const fn last_trace(&self) -> &LinkTrace {

@@ -68,6 +68,7 @@ mod lock;
 mod manifest;
 mod merge;
 pub mod options;
+pub mod rare;
 pub mod rcp;
 mod replay;
 mod sample;

@@ -14,6 +14,7 @@ use rcp_metrics::{LinkFamily, Rate};
 use serde_json::Value;
 
 use crate::manifest::first_difference;
+use crate::rare::ImportanceLink;
 use crate::{LatencySplit, Manifest, RunnerFactory, SimRunnerFactory, SweepError};
 
 fn rebuild(field: &str, reason: impl Into<String>) -> SweepError {
@@ -181,6 +182,12 @@ impl SimRunnerFactory {
         f.latency = LatencySplit::from_name(split)
             .ok_or_else(|| rebuild("latency_model", format!("unknown split {split:?}")))?;
         f.min_altitude_rate_hz = number(r, "min_altitude_rate_hz")?;
+        if let Some(v) = r.get("importance") {
+            f.importance = Some(
+                ImportanceLink::from_json(v)
+                    .map_err(|(field, why)| rebuild(&format!("importance.{field}"), why))?,
+            );
+        }
         // Every field read back: the rebuilt factory must describe itself
         // exactly as recorded.
         if let Some((field, found, expected)) = first_difference(&f.describe(), r, "runner") {

@@ -19,10 +19,11 @@
 //!   missed), and over the end state of a ground impact (altitude at or
 //!   below the envelope's floor). Recording does not change the outcome.
 
-use commlink::{MarkovLink, StartState};
+use commlink::{LinkTrace, MarkovLink, StartState, Substream, substream_rng};
 use rcp_metrics::LinkFamily;
 use serde_json::json;
 
+use crate::rare::{ImportanceLink, TraceWeight};
 use crate::{FailureKind, RunnerError, RunnerFactory, SampleResult, SampleRunner, SampleSpec};
 use mission_sim::integrate::Method;
 use mission_sim::{
@@ -101,6 +102,9 @@ pub struct SimRunnerFactory {
     /// Rate (Hz) of the grid on which the minimum altitude is read. By
     /// default, this is 10 Hz.
     pub min_altitude_rate_hz: f64,
+    /// The importance-sampled link flown instead of the nominal Markov
+    /// link (see [`crate::rare`]). By default `None`: the nominal link.
+    pub importance: Option<ImportanceLink>,
 }
 
 impl SimRunnerFactory {
@@ -113,6 +117,7 @@ impl SimRunnerFactory {
             settings,
             latency: LatencySplit::Symmetric,
             min_altitude_rate_hz: 10.0,
+            importance: None,
         }
     }
 
@@ -160,6 +165,8 @@ impl SimRunnerFactory {
             link_family: self.settings.link_family,
             alt_floor_ft: self.mission.envelope.alt_min_ft,
             trajectory: Trajectory::new(self.min_altitude_rate_hz),
+            importance: self.importance,
+            scratch: LinkTrace::default(),
         })
     }
 }
@@ -233,6 +240,11 @@ impl RunnerFactory for SimRunnerFactory {
         {
             map.insert("outage_rate_per_s".into(), json!(lambda_on.get()));
         }
+        // Only an importance-sampled sweep records its link's tilt, so the
+        // descriptions (and sweep IDs) of every other sweep are unchanged.
+        if let (Some(link), Some(map)) = (self.importance, description.as_object_mut()) {
+            map.insert("importance".into(), link.describe());
+        }
         description
     }
 }
@@ -245,6 +257,9 @@ pub struct SimRunner {
     link_family: LinkFamily,
     alt_floor_ft: f64,
     trajectory: Trajectory,
+    importance: Option<ImportanceLink>,
+    /// A trace buffer for [`SimRunner::trace_weight`].
+    scratch: LinkTrace,
 }
 
 impl SimRunner {
@@ -255,16 +270,15 @@ impl SimRunner {
     /// # Errors
     /// [`SimError`] naming `p_a` or a latency when out of range.
     pub fn fly_summary(&mut self, sample: &SampleSpec) -> Result<RunSummary, SimError> {
-        let rates = self.link_family.with_availability(sample.p_a)?;
-        let link = MarkovLink::new(rates, StartState::On);
-        let (eps_up_s, eps_down_s) = self.latency.split_s(sample.eps_s);
-        self.sim.fly_link(
-            &link,
-            eps_up_s,
-            eps_down_s,
-            sample.master_seed,
-            sample.index,
-            Some(&mut self.trajectory),
+        let split = self.latency.split_s(sample.eps_s);
+        let trajectory = Some(&mut self.trajectory);
+        fly(
+            &mut self.sim,
+            self.link_family,
+            self.importance,
+            sample,
+            split,
+            trajectory,
         )
     }
 
@@ -280,19 +294,55 @@ impl SimRunner {
     pub fn fly_recorded(
         &mut self,
         sample: &SampleSpec,
-        (eps_up_s, eps_down_s): (f64, f64),
+        latencies_s: (f64, f64),
         trajectory: Option<&mut Trajectory>,
     ) -> Result<RunSummary, SimError> {
-        let rates = self.link_family.with_availability(sample.p_a)?;
-        let link = MarkovLink::new(rates, StartState::On);
-        self.sim.fly_link(
-            &link,
-            eps_up_s,
-            eps_down_s,
-            sample.master_seed,
-            sample.index,
+        fly(
+            &mut self.sim,
+            self.link_family,
+            self.importance,
+            sample,
+            latencies_s,
             trajectory,
         )
+    }
+
+    /// Flies the given link `trace` (deterministic) at the sweep latency
+    /// `eps_s` (split as the sweep splits it), recording the
+    /// minimum-altitude grid: the flight of a chosen outage.
+    ///
+    /// # Errors
+    /// [`SimError`] naming a latency when out of range.
+    pub fn fly_given_trace(
+        &mut self,
+        trace: &LinkTrace,
+        eps_s: f64,
+    ) -> Result<RunSummary, SimError> {
+        let (eps_up_s, eps_down_s) = self.latency.split_s(eps_s);
+        self.sim
+            .fly_trace(trace, eps_up_s, eps_down_s, Some(&mut self.trajectory))
+    }
+
+    /// The importance weight of `sample`'s link trace for a flight that
+    /// ended at `end_time_s` (the trace is drawn again from the sample's
+    /// stream, exactly as the flight drew it); `None` for a runner of the
+    /// nominal link, whose weights are all 1.
+    ///
+    /// # Errors
+    /// [`SimError`] naming `p_a` or the link setting out of range.
+    pub fn trace_weight(
+        &mut self,
+        sample: &SampleSpec,
+        end_time_s: f64,
+    ) -> Result<Option<TraceWeight>, SimError> {
+        let Some(link) = self.importance else {
+            return Ok(None);
+        };
+        let sampler = link.sampler(self.link_family.with_availability(sample.p_a)?)?;
+        let mut rng = substream_rng(sample.master_seed, sample.index, Substream::LINK);
+        let horizon_s = self.sim.trace_horizon_s();
+        sampler.sample_into(horizon_s, &mut rng, &mut self.scratch)?;
+        Ok(Some(TraceWeight::of(&sampler, &self.scratch, end_time_s)?))
     }
 
     /// The last run's trajectory on the grid `t = k / min_altitude_rate_hz`
@@ -352,7 +402,32 @@ impl SimRunner {
     }
 }
 
-fn map_reason(reason: mission_sim::FailureReason) -> FailureKind {
+/// Flies `sample` on `sim` over the nominal Markov link of its `P_A` (or
+/// the importance-sampled link around it) with the latencies
+/// `(eps_up_s, eps_down_s)`.
+fn fly(
+    sim: &mut Simulator,
+    family: LinkFamily,
+    importance: Option<ImportanceLink>,
+    sample: &SampleSpec,
+    (eps_up_s, eps_down_s): (f64, f64),
+    trajectory: Option<&mut Trajectory>,
+) -> Result<RunSummary, SimError> {
+    let rates = family.with_availability(sample.p_a)?;
+    let (seed, index) = (sample.master_seed, sample.index);
+    match importance {
+        None => {
+            let link = MarkovLink::new(rates, StartState::On);
+            sim.fly_link(&link, eps_up_s, eps_down_s, seed, index, trajectory)
+        }
+        Some(importance) => {
+            let link = importance.sampler(rates)?;
+            sim.fly_link(&link, eps_up_s, eps_down_s, seed, index, trajectory)
+        }
+    }
+}
+
+pub(crate) fn map_reason(reason: mission_sim::FailureReason) -> FailureKind {
     match reason {
         mission_sim::FailureReason::TimeLimit => FailureKind::TimeLimit,
         mission_sim::FailureReason::GroundImpact => FailureKind::GroundImpact,

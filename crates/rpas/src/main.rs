@@ -11,6 +11,9 @@
 //! - `rpas sweep`, `rpas merge`, `rpas status`, `rpas compare`: Monte Carlo
 //!   sweeps (sharded by `K/M` or a Slurm job array), their shards merged,
 //!   their progress, and two sweeps compared row for row.
+//! - `rpas rare`: failure probabilities too small for plain Monte Carlo
+//!   (importance sampling of the link's outages) and the vulnerability
+//!   scan.
 //!
 //! Bad flags (unknown, malformed or out of range) print a message naming the
 //! flag and the allowed range and exit with code 2; a failure of the file
@@ -34,6 +37,7 @@ mod margins_plot;
 mod merge_cmd;
 mod missions_cmd;
 mod output;
+mod rare_cmd;
 mod rcp_cmd;
 mod report_cmd;
 mod sim_args;
@@ -80,6 +84,10 @@ enum Command {
     /// Wilson intervals, communicability, maximum tolerable latency; CSV,
     /// JSON and figures.
     Envelope(envelope_cmd::EnvelopeArgs),
+    /// Failure probability at one or more (P_A, eps) cells by importance
+    /// sampling of the link's outages (down to 1e-5 and below), with its
+    /// diagnostics and the vulnerability scan d*(t0).
+    Rare(rare_cmd::RareArgs),
     /// Sweep, envelopes and figures of remote-pilot and remote-autopilot on
     /// the same samples, into a folder with an index.html.
     Report(report_cmd::ReportArgs),
@@ -100,6 +108,7 @@ fn main() -> ExitCode {
         Command::Compare(args) => compare_cmd::run(&args),
         Command::Envelope(args) => envelope_cmd::run(&args),
         Command::Report(args) => report_cmd::run(&args),
+        Command::Rare(args) => rare_cmd::run(&args),
     };
     match result.and_then(|()| output::flush_stdout()) {
         Ok(()) => ExitCode::SUCCESS,

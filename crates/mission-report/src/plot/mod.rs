@@ -46,6 +46,7 @@ mod margins;
 mod scale;
 mod scan;
 mod trajectory;
+mod vulnerability;
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -63,6 +64,7 @@ pub use lines::communicability_plot;
 pub use margins::{LociCurve, margins_figure};
 pub use scan::{ScanMarker, ScanSeries, latency_scan_plot};
 pub use trajectory::{Track, track_figure};
+pub use vulnerability::vulnerability_figure;
 
 /// An error while drawing a figure.
 #[non_exhaustive]
