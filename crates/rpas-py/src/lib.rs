@@ -12,6 +12,10 @@
 //!   driver (the GIL released, Ctrl-C stops cleanly and leaves a resumable
 //!   directory), its rows and its histogram cells with Wilson bounds as
 //!   pyarrow `Table`s ([`mission_sweep`], [`mission_analysis::envelope`]).
+//! - `failure_probability(...)`, `read_weights(dir)`: failure probabilities
+//!   too small for plain Monte Carlo, the dict of `rpas rare`'s
+//!   `estimate.json`, and the final stage's weighted rows as a pyarrow
+//!   `Table` ([`mission_sweep::rare`]).
 //!
 //! Simulator settings are keyword arguments with the `rpas` flags' names
 //! (`autonomy="remote-autopilot"`, `lost_link="hold-last"`,
@@ -25,6 +29,7 @@
 mod convert;
 mod flight;
 mod mission;
+mod rare;
 mod rcp;
 mod sweep;
 
@@ -43,5 +48,7 @@ fn _rpas_c2(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::read_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::envelope, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::option_names, m)?)?;
+    m.add_function(wrap_pyfunction!(rare::failure_probability, m)?)?;
+    m.add_function(wrap_pyfunction!(rare::read_weights, m)?)?;
     Ok(())
 }

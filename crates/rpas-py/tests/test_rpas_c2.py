@@ -182,6 +182,38 @@ def test_ctrl_c_stops_a_sweep_cleanly_and_resume_completes_it(tmp_path):
     assert rows.column("index").to_pylist() == list(range(n))
 
 
+def test_failure_probability_equals_the_cli_and_its_weights_read(tmp_path):
+    out = tmp_path / "rare"
+    kw = dict(samples=40, pilot_samples=30, ce_levels=2, min_pilot_failures=3, seed=7)
+    r = rpas_c2.failure_probability("paper-s2", 0.999, out, progress=False, scan_points=2, **kw)
+    e = r["estimate"]
+    assert 0 < e["estimate"] < 0.1 and e["flights"] == 40
+    assert e["interval_95"][0] <= e["estimate"] <= e["interval_95"][1]
+    assert r["scan_estimate"] > 0 and len(r["scan"]["points"]) == 2
+    rows = rpas_c2.read_weights(out)
+    assert rows.num_rows == 40 and "log_weight" in rows.column_names
+    df = rows.to_pandas()
+    # The estimate is the weighted failure fraction (forced: the no-outage
+    # flight succeeds, so p = (1 - p0) mean(L 1_fail)).
+    p0 = e["no_outage"]["probability"]
+    import numpy as np
+
+    mean = float(np.mean(np.exp(df["log_weight"]) * (~df["success"])))
+    assert abs((1 - p0) * mean - e["estimate"]) <= 1e-12 * e["estimate"]
+    # The same estimate, bit for bit, as `rpas rare` of the same settings.
+    cli = tmp_path / "cli"
+    out_json = subprocess.run(
+        [rpas_bin(), "rare", "--mission", "paper-s2", "--pa", "0.999", "--samples", "40",
+         "--pilot-samples", "30", "--ce-levels", "2", "--min-pilot-failures", "3", "--seed", "7",
+         "--scan-points", "2", "--quiet", "--json", "--out", str(cli)],
+        check=True, capture_output=True, text=True,
+    ).stdout
+    cell = json.loads(out_json)["cells"][0]
+    assert cell["result"]["estimate"] == e
+    assert cell["scan_estimate"] == r["scan_estimate"]
+    assert rpas_c2.read_weights(cli / "pa-0.999_eps-0").equals(rows)
+
+
 @pytest.mark.parametrize(
     "call, needle",
     [
@@ -197,6 +229,9 @@ def test_ctrl_c_stops_a_sweep_cleanly_and_resume_completes_it(tmp_path):
         (lambda: rpas_c2.rcp(1.2, 0.05), "availability"),
         (lambda: rpas_c2.rcp(0.9, math.nan), "latency_s"),
         (lambda: rpas_c2.envelope(".", bins=0), "bins"),
+        (lambda: rpas_c2.failure_probability("paper-s2", 1.0, "."), "p_a"),
+        (lambda: rpas_c2.failure_probability("paper-s2", 0.99, ".", alpha=1.0), "alpha"),
+        (lambda: rpas_c2.failure_probability("paper-s2", 0.99, ".", station="sampled"), "forcing"),
     ],
 )
 def test_bad_input_raises_value_error_naming_the_argument(call, needle):

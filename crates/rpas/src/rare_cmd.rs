@@ -50,6 +50,14 @@ pub(crate) struct RareArgs {
     /// station).
     #[arg(long)]
     pub(crate) no_forcing: bool,
+    /// A given tilt instead of the cross-entropy pilots: the sampling
+    /// outage-end rate lambda~_on (1/s, > 0); needs --tilt-lambda-off.
+    #[arg(long, requires = "tilt_lambda_off")]
+    pub(crate) tilt_lambda_on: Option<f64>,
+    /// A given tilt: the sampling outage rate lambda~_off (1/s, > 0);
+    /// needs --tilt-lambda-on.
+    #[arg(long, requires = "tilt_lambda_on")]
+    pub(crate) tilt_lambda_off: Option<f64>,
     /// Outage start times of the vulnerability scan (0: no scan).
     #[arg(long, default_value_t = 48)]
     pub(crate) scan_points: usize,
@@ -106,6 +114,13 @@ fn scan(args: &RareArgs, factory: &SimRunnerFactory, eps_s: f64) -> Result<Vulne
 pub(crate) fn run(args: &RareArgs) -> Result<()> {
     let factory = args.sim.factory(&args.mission)?;
     std::fs::create_dir_all(&args.out).with_context(|| format!("create {}", args.out.display()))?;
+    let tilt = match (args.tilt_lambda_on, args.tilt_lambda_off) {
+        (Some(on), Some(off)) => Some(
+            rcp_metrics::LinkRates::new(on, off)
+                .context("--tilt-lambda-on and --tilt-lambda-off")?,
+        ),
+        _ => None,
+    };
     let mut settings = Vec::new();
     for &eps_s in &args.eps {
         for &p_a in &args.pa {
@@ -121,6 +136,7 @@ pub(crate) fn run(args: &RareArgs) -> Result<()> {
                 master_seed: args.seed,
                 chunk_size: args.chunk_size,
                 threads: args.threads,
+                tilt,
             };
             s.validate().map_err(|e| anyhow::anyhow!("--{e}"))?;
             settings.push(s);

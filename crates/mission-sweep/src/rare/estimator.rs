@@ -56,6 +56,9 @@ pub struct RareEventSettings {
     /// Worker threads, `0` for one per core. The result does not depend
     /// on it.
     pub threads: usize,
+    /// A given tilt `lambda~` for the final stage: no pilot levels are
+    /// flown. By default `None`: the cross-entropy method chooses it.
+    pub tilt: Option<LinkRates>,
 }
 
 impl Default for RareEventSettings {
@@ -72,6 +75,7 @@ impl Default for RareEventSettings {
             master_seed: 0,
             chunk_size: 1024,
             threads: 0,
+            tilt: None,
         }
     }
 }
@@ -329,7 +333,15 @@ pub fn estimate_failure_probability(
     };
     let mut ce_history = Vec::new();
     let mut pilot_flights = 0;
-    for level in 0..settings.ce_levels {
+    let levels = if settings.tilt.is_some() {
+        0
+    } else {
+        settings.ce_levels
+    };
+    if let Some(given) = settings.tilt {
+        tilt = given;
+    }
+    for level in 0..levels {
         let link = ImportanceLink {
             tilt,
             forcing_horizon_s,

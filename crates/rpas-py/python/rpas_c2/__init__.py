@@ -14,6 +14,10 @@ Backed by the rpas-c2 Rust crates (the same code as the ``rpas`` program):
   ``read_sweep(dir)``, ``envelope(dir, bins=25)``: Monte Carlo sweeps over
   (P_A, eps), their rows and their histogram cells with Wilson bounds, as
   pyarrow Tables.
+- ``failure_probability(mission, p_a, out, eps_s=0.0, samples=10000, ...)``,
+  ``read_weights(out)``: failure probabilities too small for plain Monte
+  Carlo (importance sampling of the link's outages, ``rpas rare``), as a
+  dict, and the final stage's rows with ``log_weight`` as a pyarrow Table.
 
 Settings are keywords with the ``rpas`` flags' names
 (``autonomy="remote-autopilot"``, ``lost_link="hold-last"``,
@@ -26,11 +30,13 @@ from ._rpas_c2 import (
     Mission,
     __version__,
     envelope,
+    failure_probability,
     fly,
     missions,
     option_names,
     rcp,
     read_sweep,
+    read_weights,
     sweep,
 )
 
@@ -39,10 +45,12 @@ __all__ = [
     "Mission",
     "__version__",
     "envelope",
+    "failure_probability",
     "fly",
     "missions",
     "option_names",
     "rcp",
     "read_sweep",
+    "read_weights",
     "sweep",
 ]

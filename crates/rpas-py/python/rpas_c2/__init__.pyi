@@ -130,3 +130,29 @@ def envelope(dir: Union[str, "PathLike[str]"], bins: int = 25) -> pyarrow.Table:
 
 def option_names() -> List[str]:
     """The simulator settings ``fly`` and ``sweep`` take as keywords."""
+
+def failure_probability(
+    mission: Union[Mission, str],
+    p_a: float,
+    out: Union[str, "PathLike[str]"],
+    eps_s: float = 0.0,
+    *,
+    samples: int = 10000,
+    pilot_samples: int = 1000,
+    ce_levels: int = 4,
+    min_pilot_failures: int = 20,
+    alpha: float = 0.1,
+    forcing: bool = True,
+    seed: int = 0,
+    threads: int = 0,
+    scan_points: int = 0,
+    progress: bool = True,
+    **settings: Setting,
+) -> Dict[str, Any]:
+    """The failure probability at ``(p_a, eps_s)`` by importance sampling of
+    the link's outages, as ``rpas rare`` estimates it into ``out`` (running
+    again resumes): the dict of ``estimate.json``, with ``scan_estimate``
+    and ``scan`` when ``scan_points > 0``."""
+
+def read_weights(dir: Union[str, "PathLike[str]"]) -> pyarrow.Table:
+    """The final stage's rows of the estimate in ``dir`` with ``log_weight``."""
