@@ -27,6 +27,74 @@ pub struct LatencySection {
     pub runs: Vec<(String, Vec<OutcomeRun>)>,
 }
 
+/// One row of the report's failure-probability table: a configuration's
+/// importance-sampling estimate at one `P_A` and the vulnerability scan's
+/// single-outage estimate beside it.
+#[derive(Debug, Clone)]
+pub struct RareRow {
+    /// The configuration (e.g. `remote-pilot`).
+    pub label: String,
+    /// The estimate.
+    pub result: mission_sweep::rare::RareEventResult,
+    /// The scan's estimate at the same link rates.
+    pub scan_estimate: Option<f64>,
+}
+
+/// The report's answer to "what is the failure probability at the
+/// availability my link is specified for": the table of estimates and the
+/// vulnerability figures.
+#[derive(Debug, Clone)]
+pub struct RareSection {
+    /// One row per configuration and `P_A`.
+    pub rows: Vec<RareRow>,
+    /// The vulnerability figure of each configuration.
+    pub figures: Vec<Figure>,
+}
+
+/// The failure-probability section.
+fn rare_html(h: &mut String, out: &Path, r: &RareSection) {
+    h.push_str(
+        "<h2>Failure probability at high availability</h2><p>Importance sampling of the          link's outages (<code>rpas rare</code>; <code>docs/rare-events.md</code>): every          sampled link trace has an outage before the end of the no-outage flight, the outages          are tilted longer and more frequent by the cross-entropy method, and each flight is          weighted by its likelihood ratio. The scan column is the independent single-outage          estimate from the shortest fatal outage d*(t0) (figures below), trustworthy where          lambda_off H is small. k-hat above 0.7 or few failures: do not trust the          interval.</p><table><tr><th>configuration</th><th>P_A</th><th>p</th>         <th>95% interval</th><th>95% upper bound</th><th>CoV</th><th>flights (pilots)</th>         <th>failures</th><th>k-hat</th><th>speed-up</th><th>scan p</th></tr>",
+    );
+    let sci = |x: f64| format!("{x:.2e}");
+    for row in &r.rows {
+        let e = &row.result.estimate;
+        let _ = write!(
+            h,
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>[{}, {}]</td><td>{}</td><td>{}</td>             <td>{} ({})</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            row.label,
+            row.result.p_a,
+            sci(e.estimate),
+            sci(e.interval_95[0]),
+            sci(e.interval_95[1]),
+            e.upper_bound_95.map_or_else(|| "&ndash;".into(), sci),
+            e.coefficient_of_variation
+                .map_or_else(|| "&ndash;".into(), |c| format!("{:.1}%", 100.0 * c)),
+            e.flights,
+            row.result.pilot_flights,
+            e.failures_observed,
+            e.pareto_k
+                .map_or_else(|| "&ndash;".into(), |k| format!("{k:.2}")),
+            e.speedup
+                .map_or_else(|| "&ndash;".into(), |x| format!("{x:.0}")),
+            row.scan_estimate.map_or_else(|| "&ndash;".into(), sci),
+        );
+    }
+    h.push_str("</table>");
+    for row in &r.rows {
+        for w in &row.result.estimate.warnings {
+            let _ = write!(
+                h,
+                "<p class=\"warn\">{} at P_A = {}: {w}</p>",
+                row.label, row.result.p_a
+            );
+        }
+    }
+    for f in &r.figures {
+        figure_html(h, out, f, "");
+    }
+}
+
 /// One configuration of a report: its label, envelopes and figures.
 #[derive(Debug, Clone)]
 pub struct Section {
@@ -112,6 +180,7 @@ fn pct(x: f64) -> String {
 /// The report's `index.html`: headline numbers, how to read the figures,
 /// the maximum tolerable latency of every section, each section's surface
 /// fit, grid cells and figures, the difference maps
+/// the latency section, the failure probabilities at high availability
 /// and the trajectories (figure paths relative to `out`); `total_s` is the
 /// report's time.
 #[must_use]
@@ -121,6 +190,7 @@ pub fn index_html(
     diffs: &[Figure],
     trajectories: &[Figure],
     latency: Option<&LatencySection>,
+    rare: Option<&RareSection>,
     total_s: f64,
 ) -> String {
     let mut h = String::new();
@@ -205,6 +275,9 @@ pub fn index_html(
     }
     if let Some(l) = latency {
         latency_html(&mut h, out, l);
+    }
+    if let Some(r) = rare {
+        rare_html(&mut h, out, r);
     }
     if !trajectories.is_empty() {
         h.push_str("<h2>Trajectories</h2>");

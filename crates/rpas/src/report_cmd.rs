@@ -1,19 +1,28 @@
 //! `rpas report`: sweep, envelopes and figures of the paper's configuration
-//! (`remote-pilot`) and of `remote-autopilot` on the same samples, into a
-//! folder with an `index.html` (the figures and the page are
-//! `mission_report`'s).
+//! (`remote-pilot`) and of `remote-autopilot` on the same samples, the
+//! failure probabilities of both at high availability (importance sampling)
+//! with their vulnerability scans, into a folder with an `index.html` (the
+//! figures and the page are `mission_report`'s).
 
 use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
 use clap::Args;
+use mission_report::plot::vulnerability_figure;
 use mission_report::{
-    LatencySection, Section, difference_figures, example_flights, explain, index_html,
-    latency_scan, latency_scan_figure, linear_margins, outcome_runs, trajectory_figures,
+    Figure, LatencySection, RareRow, RareSection, Section, difference_figures, example_flights,
+    explain, index_html, latency_scan, latency_scan_figure, linear_margins, outcome_runs,
+    trajectory_figures,
 };
 use mission_sim::Autonomy;
-use mission_sweep::{Shard, SimRunnerFactory, SweepSettings, SyntheticRunnerFactory, run_sweep};
+use mission_sweep::rare::{
+    RareEventSettings, ScanSettings, VulnerabilityScan, estimate_failure_probability,
+};
+use mission_sweep::{
+    Progress, Shard, SimRunnerFactory, SweepSettings, SyntheticRunnerFactory, run_sweep,
+};
+use rcp_metrics::LinkRates;
 
 use crate::envelope_cmd::{EnvelopeFlags, envelope_dir};
 use crate::output::errln;
@@ -43,6 +52,20 @@ pub(crate) struct ReportArgs {
     /// Latency step (s) of the scan, in [1e-4, 1].
     #[arg(long, value_name = "SECONDS", default_value_t = 0.001)]
     latency_scan_step_s: f64,
+    /// Availabilities of the failure-probability section (importance
+    /// sampling, `rpas rare`), each in (0, 1), at eps = 0.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "0.99,0.999,0.9999,0.99999"
+    )]
+    rare_pa: Vec<f64>,
+    /// Final-stage flights of each of its estimates (0: no section).
+    #[arg(long, default_value_t = 2_000)]
+    rare_samples: u64,
+    /// Flights of each cross-entropy level of its estimates.
+    #[arg(long, default_value_t = 500)]
+    rare_pilot_samples: u64,
 }
 
 /// The two autonomy splits compared side by side.
@@ -120,6 +143,7 @@ fn validate(args: &ReportArgs) -> Result<SweepSettings> {
     let settings = args.design.settings(Some(args.samples), Shard::default())?;
     args.envelope.validate()?;
     check_latency_scan(args)?;
+    check_rare(args)?;
     if args.design.runner == RunnerKind::Simulator {
         for (_, autonomy) in SPLITS {
             factory(args, autonomy)?;
@@ -164,6 +188,88 @@ fn latency_section(args: &ReportArgs) -> Result<Option<LatencySection>> {
     }))
 }
 
+/// The settings of the failure-probability section's estimate at `p_a`.
+fn rare_settings(args: &ReportArgs, p_a: f64) -> RareEventSettings {
+    RareEventSettings {
+        p_a,
+        samples: args.rare_samples,
+        pilot_samples: args.rare_pilot_samples,
+        master_seed: args.design.seed,
+        threads: args.design.threads,
+        ..RareEventSettings::default()
+    }
+}
+
+/// Checks the failure-probability section's flags.
+fn check_rare(args: &ReportArgs) -> Result<()> {
+    if args.rare_samples == 0 {
+        return Ok(());
+    }
+    for &p_a in &args.rare_pa {
+        rare_settings(args, p_a)
+            .validate()
+            .map_err(|e| anyhow::anyhow!("--rare-{e}"))?;
+    }
+    Ok(())
+}
+
+/// The failure probabilities of both splits at `--rare-pa` and their
+/// vulnerability scans, into `out/rare-SPLIT/`.
+fn rare_section(args: &ReportArgs) -> Result<Option<RareSection>> {
+    if args.rare_samples == 0
+        || args.rare_pa.is_empty()
+        || args.design.runner != RunnerKind::Simulator
+    {
+        return Ok(None);
+    }
+    let mut section = RareSection {
+        rows: Vec::new(),
+        figures: Vec::new(),
+    };
+    for (split, autonomy) in SPLITS {
+        let factory = factory(args, autonomy)?;
+        let dir = args.out.join(format!("rare-{split}"));
+        let scan = VulnerabilityScan::run(
+            &factory,
+            &ScanSettings {
+                threads: args.design.threads,
+                ..ScanSettings::default()
+            },
+        )?;
+        let stem = dir.join("vulnerability");
+        std::fs::create_dir_all(&dir).with_context(|| format!("create {}", dir.display()))?;
+        let files = vulnerability_figure(&stem, &scan, &args.design.mission)?;
+        section.figures.push(Figure {
+            png: files[0].clone(),
+            caption: format!(
+                "{split}: the shortest fatal outage d*(t0) over the mission (eps = 0), the waypoint captures dashed"
+            ),
+        });
+        for &p_a in &args.rare_pa {
+            let cell = dir.join(format!("pa-{p_a}"));
+            let quiet = args.quiet;
+            let progress = |stage: &str| -> Box<dyn Progress> {
+                Box::new(Bar::new(quiet, &format!("{split} P_A {p_a} {stage}")))
+            };
+            let result = estimate_failure_probability(
+                &cell,
+                &factory,
+                &args.design.mission,
+                &rare_settings(args, p_a),
+                &progress,
+            )
+            .with_context(|| format!("estimate into {}", cell.display()))?;
+            let rates = LinkRates::new(result.lambda_on_per_s, result.lambda_off_per_s)?;
+            section.rows.push(RareRow {
+                label: split.to_string(),
+                scan_estimate: Some(scan.failure_probability(rates)),
+                result,
+            });
+        }
+    }
+    Ok(Some(section))
+}
+
 /// `rpas report`.
 pub(crate) fn run(args: &ReportArgs) -> Result<()> {
     let started = Instant::now();
@@ -197,12 +303,14 @@ pub(crate) fn run(args: &ReportArgs) -> Result<()> {
         Vec::new()
     };
     let latency = latency_section(args)?;
+    let rare = rare_section(args)?;
     let html = index_html(
         &args.out,
         &sections,
         &diffs,
         &tracks,
         latency.as_ref(),
+        rare.as_ref(),
         started.elapsed().as_secs_f64(),
     );
     let index = args.out.join("index.html");

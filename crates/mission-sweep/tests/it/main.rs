@@ -5,6 +5,8 @@
 mod common;
 mod driver;
 mod error_sources;
+mod rare;
+mod rare_events;
 mod rough_edges;
 mod sim;
 mod status;
