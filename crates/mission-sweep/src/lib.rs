@@ -3,7 +3,8 @@
 //! chunked Parquet output, resume, shards and merge, and what the front ends
 //! (`rpas`, the Python package) share: the simulator options by name
 //! ([`options`]), one flight's record ([`flight`]) and the RCP metrics'
-//! record ([`rcp`]).
+//! record ([`rcp`]). [`rare`] estimates failure probabilities too small for
+//! plain Monte Carlo by importance sampling of the link's outages.
 //!
 //! The layers above it: `mission-analysis` (envelopes, the fitted success
 //! surface, interval statistics) reads what a sweep wrote, and

@@ -61,10 +61,10 @@ pub(crate) struct ReportArgs {
     )]
     rare_pa: Vec<f64>,
     /// Final-stage flights of each of its estimates (0: no section).
-    #[arg(long, default_value_t = 2_000)]
+    #[arg(long, default_value_t = 1_000)]
     rare_samples: u64,
     /// Flights of each cross-entropy level of its estimates.
-    #[arg(long, default_value_t = 500)]
+    #[arg(long, default_value_t = 300)]
     rare_pilot_samples: u64,
 }
 
