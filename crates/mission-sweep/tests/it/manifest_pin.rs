@@ -22,8 +22,11 @@ fn text(s: &str) -> OptionValue {
     OptionValue::Text(s.into())
 }
 
-/// The pinned configurations: a name and the options over a preset.
-fn configurations() -> Vec<(&'static str, &'static str, Vec<(&'static str, OptionValue)>)> {
+/// A pinned configuration: its name, the preset and the options over it.
+type Configuration = (&'static str, &'static str, Vec<(&'static str, OptionValue)>);
+
+/// The pinned configurations.
+fn configurations() -> Vec<Configuration> {
     use OptionValue::{Integer, Number};
     vec![
         ("s1-default", "paper-s1", vec![]),
