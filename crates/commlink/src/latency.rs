@@ -220,6 +220,20 @@ pub enum OvertakingRule {
     DeliverOutOfOrder,
 }
 
+impl rcp_metrics::Named for OvertakingRule {
+    const ALL: &'static [Self] = &[Self::DropStale, Self::Fifo, Self::DeliverOutOfOrder];
+
+    /// `drop-stale`, `fifo`, `out-of-order`: the names of flags, files and
+    /// manifests.
+    fn name(self) -> &'static str {
+        match self {
+            Self::DropStale => "drop-stale",
+            Self::Fifo => "fifo",
+            Self::DeliverOutOfOrder => "out-of-order",
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

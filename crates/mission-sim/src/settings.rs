@@ -2,7 +2,7 @@
 //! lost, which instants must be "on", integration and capture options.
 
 use commlink::OvertakingRule;
-use rcp_metrics::LinkFamily;
+use rcp_metrics::{LinkFamily, Named};
 
 use crate::SimError;
 use crate::integrate::Method;
@@ -38,6 +38,14 @@ impl Autonomy {
     }
 }
 
+impl Named for Autonomy {
+    const ALL: &'static [Self] = &[Self::RemotePilot, Self::RemoteAutopilot, Self::Onboard];
+
+    fn name(self) -> &'static str {
+        self.name()
+    }
+}
+
 /// What the on-board side applies while no command arrives.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum LostLinkPolicy {
@@ -68,6 +76,14 @@ impl LostLinkPolicy {
     }
 }
 
+impl Named for LostLinkPolicy {
+    const ALL: &'static [Self] = &[Self::ZeroCommands, Self::HoldLast, Self::LevelHold];
+
+    fn name(self) -> &'static str {
+        self.name()
+    }
+}
+
 /// Which instants must be "on" for a command to arrive.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ArrivalRule {
@@ -89,6 +105,14 @@ impl ArrivalRule {
             Self::Paper => "paper",
             Self::Packet => "packet",
         }
+    }
+}
+
+impl Named for ArrivalRule {
+    const ALL: &'static [Self] = &[Self::Paper, Self::Packet];
+
+    fn name(self) -> &'static str {
+        self.name()
     }
 }
 

@@ -2,20 +2,21 @@
 //! sweep's manifest, so that sample `i` can be re-flown (with a trajectory,
 //! a figure) bit for bit as the sweep flew it.
 //!
-//! The manifest records the runner's [`RunnerFactory::describe`] output;
-//! [`SimRunnerFactory::from_manifest`] parses every field of it back and
-//! then checks that the rebuilt factory describes itself exactly as
-//! recorded, so nothing that changes a row can be missed or misread.
+//! The manifest records the runner's [`RunnerFactory::describe`] output.
+//! [`SimRunnerFactory::from_manifest`] reads every simulator option back
+//! from where its declaration ([`crate::options::OPTIONS`]) says the
+//! manifest records it, builds the factory from those options over the
+//! default settings, and then checks that the rebuilt factory describes
+//! itself exactly as recorded, so nothing that changes a row can be missed
+//! or misread.
 
-use mission_sim::integrate::Method;
-use mission_sim::mission::{parse_arrival, parse_autonomy, parse_lost_link};
-use mission_sim::{CaptureCheck, Jitter, Mission, SampledStation, Station};
-use rcp_metrics::{LinkFamily, Rate};
+use mission_sim::{Mission, SimSettings};
 use serde_json::Value;
 
 use crate::manifest::first_difference;
+use crate::options::{OPTIONS, OptionDef, OptionKind, OptionValue, SimOptions, Style};
 use crate::rare::ImportanceLink;
-use crate::{LatencySplit, Manifest, RunnerFactory, SimRunnerFactory, SweepError};
+use crate::{Manifest, RunnerFactory, SimRunnerFactory, SweepError};
 
 fn rebuild(field: &str, reason: impl Into<String>) -> SweepError {
     SweepError::Rebuild {
@@ -24,119 +25,50 @@ fn rebuild(field: &str, reason: impl Into<String>) -> SweepError {
     }
 }
 
-fn text<'a>(v: &'a Value, field: &str) -> Result<&'a str, SweepError> {
-    v.get(field)
-        .and_then(Value::as_str)
-        .ok_or_else(|| rebuild(field, "missing or not a string"))
+/// The value the runner description `r` records at the declaration's
+/// `/`-separated path; a composite setting (`station`, an object when the
+/// station is sampled) records its own kind under its own name. `None`
+/// where nothing (or `null`) is recorded.
+fn recorded<'a>(r: &'a Value, path: &str) -> Option<&'a Value> {
+    let mut v = r;
+    for key in path.split('/') {
+        v = v.get(key)?;
+    }
+    if let (Value::Object(map), Some(last)) = (v, path.rsplit('/').next()) {
+        v = map.get(last)?;
+    }
+    (!v.is_null()).then_some(v)
 }
 
-fn number(v: &Value, field: &str) -> Result<f64, SweepError> {
-    v.get(field)
-        .and_then(Value::as_f64)
-        .ok_or_else(|| rebuild(field, "missing or not a number"))
-}
-
-fn optional_number(v: &Value, field: &str) -> Result<Option<f64>, SweepError> {
-    match v.get(field) {
-        None | Some(Value::Null) => Ok(None),
-        Some(x) => x
+/// The option value of `def` recorded as `v`.
+fn option_value(def: &OptionDef, v: &Value) -> Result<OptionValue, SweepError> {
+    let path = def.manifest.replace('/', ".");
+    match (def.kind, v) {
+        (OptionKind::Name(_), Value::String(s)) => Ok(OptionValue::Text(s.clone())),
+        (OptionKind::Integer, _) => v
+            .as_u64()
+            .map(OptionValue::Integer)
+            .ok_or_else(|| rebuild(&path, "not a whole number")),
+        (OptionKind::Number, _) => v
             .as_f64()
-            .map(Some)
-            .ok_or_else(|| rebuild(field, "not a number")),
+            .map(OptionValue::Number)
+            .ok_or_else(|| rebuild(&path, "not a number")),
+        (OptionKind::Name(_), _) => Err(rebuild(&path, "not a name")),
     }
 }
 
-/// The station of the manifest's `station` field.
-fn station(v: &Value) -> Result<Station, SweepError> {
-    if v.as_str() == Some("continuous") {
-        return Ok(Station::Continuous);
-    }
-    let field = |k: &str| format!("station.{k}");
-    let width = number(v, "jitter_s").map_err(|_| rebuild(&field("jitter_s"), "missing"))?;
-    let jitter = match v.get("jitter").and_then(Value::as_str) {
-        Some("none") => Jitter::None,
-        Some("uniform") => Jitter::Uniform {
-            half_width_s: width,
-        },
-        Some("normal") => Jitter::TruncatedNormal { sd_s: width },
-        other => {
-            return Err(rebuild(
-                &field("jitter"),
-                format!("unknown jitter {other:?}"),
-            ));
+/// The simulator options the runner description `r` records.
+fn recorded_options(r: &Value) -> Result<SimOptions, SweepError> {
+    let mut options = SimOptions::default();
+    for def in OPTIONS.iter().filter(|d| !d.manifest.is_empty()) {
+        if let Some(v) = recorded(r, def.manifest) {
+            let value = option_value(def, v)?;
+            options
+                .set(def.name, value)
+                .map_err(|e| rebuild(&def.manifest.replace('/', "."), e.to_string()))?;
         }
-    };
-    let overtaking = match v.get("overtaking").and_then(Value::as_str) {
-        Some("drop-stale") => commlink::OvertakingRule::DropStale,
-        Some("fifo") => commlink::OvertakingRule::Fifo,
-        Some("out-of-order") => commlink::OvertakingRule::DeliverOutOfOrder,
-        other => {
-            return Err(rebuild(
-                &field("overtaking"),
-                format!("unknown rule {other:?}"),
-            ));
-        }
-    };
-    Ok(Station::Sampled(SampledStation {
-        frame_rate_hz: number(v, "frame_rate_hz")
-            .map_err(|_| rebuild(&field("frame_rate_hz"), "missing"))?,
-        jitter,
-        overtaking,
-        lost_link_timeout_s: optional_number(v, "lost_link_timeout_s")
-            .map_err(|_| rebuild(&field("lost_link_timeout_s"), "not a number"))?,
-    }))
-}
-
-/// The integrator of the manifest's `method` field.
-fn method(v: &Value) -> Result<Method, SweepError> {
-    let bad = |k: &str| rebuild(&format!("method.{k}"), "missing or not a number");
-    match v.get("integrator").and_then(Value::as_str) {
-        Some("rk4") => Ok(Method::Rk4 {
-            h_s: number(v, "h_s").map_err(|_| bad("h_s"))?,
-        }),
-        Some("dopri5") => Ok(Method::Dopri5 {
-            rtol: number(v, "rtol").map_err(|_| bad("rtol"))?,
-            atol: number(v, "atol").map_err(|_| bad("atol"))?,
-            h_max_s: number(v, "h_max_s").map_err(|_| bad("h_max_s"))?,
-        }),
-        other => Err(rebuild(
-            "method.integrator",
-            format!("unknown integrator {other:?}"),
-        )),
     }
-}
-
-/// The capture check of the manifest's `capture_check` field.
-fn capture(v: &Value) -> Result<CaptureCheck, SweepError> {
-    match v.get("capture").and_then(Value::as_str) {
-        Some("exact") => Ok(CaptureCheck::Exact),
-        Some("grid") => Ok(CaptureCheck::Grid {
-            rate_hz: number(v, "rate_hz")
-                .map_err(|_| rebuild("capture_check.rate_hz", "missing"))?,
-        }),
-        other => Err(rebuild(
-            "capture_check.capture",
-            format!("unknown capture check {other:?}"),
-        )),
-    }
-}
-
-/// The link family: the exact outage rate `lambda_on` when recorded (a
-/// mean-outage family), else the cycle rate.
-fn link_family(r: &Value) -> Result<LinkFamily, SweepError> {
-    if let Some(lambda_on) = optional_number(r, "outage_rate_per_s")? {
-        let rate = Rate::new(lambda_on).map_err(|e| rebuild("outage_rate_per_s", e.to_string()))?;
-        return Ok(LinkFamily::OutageRate(rate));
-    }
-    match optional_number(r, "cycle_rate_per_s")? {
-        Some(nu) => Ok(LinkFamily::CycleRate(
-            Rate::new(nu).map_err(|e| rebuild("cycle_rate_per_s", e.to_string()))?,
-        )),
-        None => Err(rebuild(
-            "cycle_rate_per_s",
-            "neither a cycle rate nor an outage rate is recorded",
-        )),
-    }
+    Ok(options)
 }
 
 impl SimRunnerFactory {
@@ -151,7 +83,10 @@ impl SimRunnerFactory {
     /// the rebuilt factory does not reproduce exactly.
     pub fn from_manifest(manifest: &Manifest) -> Result<Self, SweepError> {
         let r = &manifest.fingerprint.runner;
-        let runner = text(r, "runner")?;
+        let runner = r
+            .get("runner")
+            .and_then(Value::as_str)
+            .ok_or_else(|| rebuild("runner", "missing or not a string"))?;
         if runner != "simulator" {
             return Err(rebuild(
                 "runner",
@@ -161,27 +96,10 @@ impl SimRunnerFactory {
         let name = &manifest.fingerprint.mission;
         let mission = Mission::load(name)
             .map_err(|e| rebuild("mission", format!("cannot load {name:?}: {e}")))?;
-        let named =
-            |field: &'static str| move |e: mission_sim::MissionError| rebuild(field, e.to_string());
-        let mut f = Self::new(mission);
-        let s = &mut f.settings;
-        s.autonomy = parse_autonomy("autonomy", text(r, "autonomy")?).map_err(named("autonomy"))?;
-        s.lost_link =
-            parse_lost_link("lost_link", text(r, "lost_link")?).map_err(named("lost_link"))?;
-        s.arrival = parse_arrival("arrival", text(r, "arrival")?).map_err(named("arrival"))?;
-        s.station = station(r.get("station").unwrap_or(&Value::Null))?;
-        s.method = method(r.get("method").unwrap_or(&Value::Null))?;
-        s.capture = capture(r.get("capture_check").unwrap_or(&Value::Null))?;
-        s.link_family = link_family(r)?;
-        s.fly_after_completion_s = number(r, "fly_after_completion_s")?;
-        s.max_steps = r
-            .get("max_steps")
-            .and_then(Value::as_u64)
-            .ok_or_else(|| rebuild("max_steps", "missing or not an integer"))?;
-        let split = text(r, "latency_model")?;
-        f.latency = LatencySplit::from_name(split)
-            .ok_or_else(|| rebuild("latency_model", format!("unknown split {split:?}")))?;
-        f.min_altitude_rate_hz = number(r, "min_altitude_rate_hz")?;
+        let options = recorded_options(r)?;
+        let mut f = options
+            .factory_over(mission, Some(SimSettings::default()))
+            .map_err(|e| rebuild(&e.option, e.render(Style::Keyword)))?;
         if let Some(v) = r.get("importance") {
             f.importance = Some(
                 ImportanceLink::from_json(v)
@@ -199,5 +117,68 @@ impl SimRunnerFactory {
             return Err(SweepError::Rebuild { field, reason: why });
         }
         Ok(f)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::options::option;
+
+    /// Every option is read back from the manifest of a configuration
+    /// that gives it (or, for `mean_outage_s`, through the exact rate its
+    /// declaration names).
+    #[test]
+    fn every_declared_option_is_recorded_where_its_declaration_says() {
+        let text = |s: &str| OptionValue::Text(s.into());
+        let configurations = [
+            vec![
+                ("station", text("sampled")),
+                ("jitter", text("normal")),
+                ("jitter_s", OptionValue::Number(0.01)),
+                ("frame_rate_hz", OptionValue::Number(20.0)),
+                ("overtaking", text("fifo")),
+                ("lost_link_timeout_s", OptionValue::Number(0.5)),
+                ("autonomy", text("remote-autopilot")),
+                ("lost_link", text("level-hold")),
+                ("arrival", text("packet")),
+                ("latency_model", text("round-trip")),
+                ("cycle_rate", OptionValue::Number(2.0)),
+                ("integrator", text("rk4")),
+                ("rk4_step", OptionValue::Number(0.01)),
+                ("capture", text("grid")),
+                ("capture_grid_hz", OptionValue::Number(60.0)),
+                ("fly_after_completion_s", OptionValue::Number(2.0)),
+                ("max_steps", OptionValue::Integer(9)),
+                ("min_altitude_rate_hz", OptionValue::Number(5.0)),
+            ],
+            vec![
+                ("rtol", OptionValue::Number(1e-6)),
+                ("atol", OptionValue::Number(1e-7)),
+                ("h_max", OptionValue::Number(0.2)),
+                ("outage_rate_per_s", OptionValue::Number(3.0)),
+            ],
+        ];
+        let mut seen = std::collections::BTreeSet::new();
+        for c in configurations {
+            let mut o = SimOptions::default();
+            for (name, v) in &c {
+                o.set(name, v.clone()).unwrap();
+            }
+            let d = o.factory(Mission::paper_s2()).unwrap().describe();
+            let back = recorded_options(&d).unwrap();
+            for (name, _) in &c {
+                let (_, def) = option(name).unwrap();
+                assert!(recorded(&d, def.manifest).is_some(), "{name}");
+                assert!(back.given().contains(name), "{name} not read back");
+                seen.insert(*name);
+            }
+        }
+        let unseen: Vec<_> = OPTIONS
+            .iter()
+            .filter(|d| !seen.contains(d.name) && !d.manifest.is_empty())
+            .map(|d| d.name)
+            .collect();
+        assert!(unseen.is_empty(), "untested: {unseen:?}");
     }
 }

@@ -20,7 +20,7 @@
 //!   below the envelope's floor). Recording does not change the outcome.
 
 use commlink::{LinkTrace, MarkovLink, StartState, Substream, substream_rng};
-use rcp_metrics::LinkFamily;
+use rcp_metrics::{LinkFamily, Named};
 use serde_json::json;
 
 use crate::rare::{ImportanceLink, TraceWeight};
@@ -68,12 +68,6 @@ impl LatencySplit {
         }
     }
 
-    /// The model named `name` (as written by [`LatencySplit::name`]).
-    #[must_use]
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|m| m.name() == name)
-    }
-
     /// `(eps_up_s, eps_down_s)` for the sweep's one-way latency `eps_s`.
     #[must_use]
     pub fn split_s(self, eps_s: f64) -> (f64, f64) {
@@ -83,6 +77,14 @@ impl LatencySplit {
             Self::UplinkOnly => (eps_s, 0.0),
             Self::DownlinkOnly => (0.0, eps_s),
         }
+    }
+}
+
+impl Named for LatencySplit {
+    const ALL: &'static [Self] = &Self::ALL;
+
+    fn name(self) -> &'static str {
+        self.name()
     }
 }
 
@@ -454,11 +456,7 @@ fn station_json(station: Station) -> serde_json::Value {
             "frame_rate_hz": st.frame_rate_hz,
             "jitter": st.jitter.name(),
             "jitter_s": st.jitter.width_s(),
-            "overtaking": match st.overtaking {
-                commlink::OvertakingRule::DropStale => "drop-stale",
-                commlink::OvertakingRule::Fifo => "fifo",
-                commlink::OvertakingRule::DeliverOutOfOrder => "out-of-order",
-            },
+            "overtaking": st.overtaking.name(),
             "lost_link_timeout_s": st.lost_link_timeout_s,
         }),
     }

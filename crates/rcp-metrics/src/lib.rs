@@ -34,7 +34,8 @@
 //! - [`RcpSpec`] (ICAO RCP 240/D built in, user-defined ones as data) and
 //!   [`RcpSpec::check`], which returns a [`ComplianceReport`];
 //! - [`Compact`], how every error message of the workspace writes a float
-//!   (`1e308`, not 309 digits).
+//!   (`1e308`, not 309 digits), and [`Named`], the one name table of each
+//!   settings enum of the workspace.
 //!
 //! # Example
 //! The paper's ACARS case: seven doubles per message over 2.4 kbit/s at
@@ -65,6 +66,7 @@
 mod display;
 mod error;
 mod link;
+mod names;
 pub mod spec;
 mod transaction;
 mod units;
@@ -72,6 +74,7 @@ mod units;
 pub use display::Compact;
 pub use error::{RcpError, Result};
 pub use link::{LatencyLimit, LinkFamily, LinkRates, communicability_normalized};
+pub use names::Named;
 pub use spec::{Bound, ComplianceReport, Criterion, LinkPerformance, RcpSpec, Status};
 pub use transaction::{
     BITS_PER_DOUBLE, Bitrate, BitratePreset, message_bits_for_doubles, transaction_time,

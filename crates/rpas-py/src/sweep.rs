@@ -22,7 +22,7 @@ use crate::convert::{mission_of, options_of, sweep_error, table, value_error};
 /// keywords (the `rpas` flags with underscores).
 #[pyfunction]
 pub(crate) fn option_names() -> Vec<&'static str> {
-    SimOptions::NAMES.to_vec()
+    SimOptions::names()
 }
 
 /// The sweep's progress, shared by the workers and the waiting thread.

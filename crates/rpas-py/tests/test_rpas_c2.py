@@ -250,3 +250,18 @@ def test_help_and_stubs_are_useful():
     stubs = Path(rpas_c2.__file__).with_name("__init__.pyi")
     assert stubs.exists() and "def fly(" in stubs.read_text()
     assert "lost_link" in rpas_c2.option_names()
+
+
+def test_option_names_are_the_flags_of_every_simulating_command():
+    """One declaration: the keywords are the `rpas` flags, in the same order."""
+    import re
+
+    names = rpas_c2.option_names()
+    assert len(names) == len(set(names)) >= 20
+    for command in ("fly", "sweep", "rare"):
+        help_text = subprocess.run(
+            [rpas_bin(), command, "--help"], check=True, capture_output=True, text=True
+        ).stdout
+        flags = re.findall(r"^\s+--([a-z0-9-]+)", help_text, flags=re.M)
+        declared = [f for f in flags if f.replace("-", "_") in names]
+        assert declared == [n.replace("_", "-") for n in names], command

@@ -314,7 +314,7 @@ fn aero_model(name: Option<&str>) -> Result<AeroModel, MissionError> {
         Some(s) => Err(MissionError::UnknownName {
             key: "aero",
             value: s.to_owned(),
-            allowed: "morelli, stevens, stevens-nasa",
+            allowed: "morelli, stevens, stevens-nasa".into(),
         }),
     }
 }
@@ -330,7 +330,7 @@ fn controller(gains: Option<&str>) -> Result<LowLevelController, MissionError> {
             return Err(MissionError::UnknownName {
                 key: "gains",
                 value: s.to_owned(),
-                allowed: "aerobench, aerobench-matlab",
+                allowed: "aerobench, aerobench-matlab".into(),
             });
         }
     }

@@ -42,6 +42,7 @@ use std::f64::consts::PI;
 
 use f16_control::{LowLevelController, Waypoint, WaypointAutopilotSettings};
 use f16_dynamics::{AeroModel, Envelope, StateVector};
+use rcp_metrics::Named;
 
 use crate::{ArrivalRule, Autonomy, LostLinkPolicy, SimSettings};
 
@@ -118,7 +119,7 @@ pub enum MissionError {
         /// The value given.
         value: String,
         /// The allowed names.
-        allowed: &'static str,
+        allowed: String,
     },
     /// No waypoints.
     #[error("mission file: `waypoints` must hold at least one waypoint")]
@@ -145,21 +146,25 @@ pub enum MissionError {
     },
 }
 
+/// Parses the name of a settings value (one of `T::allowed()`, the names
+/// of its one name table).
+///
+/// # Errors
+/// [`MissionError::UnknownName`] naming `key` and the allowed names.
+pub fn parse_name<T: Named>(key: &'static str, s: &str) -> Result<T, MissionError> {
+    T::from_name(s).ok_or_else(|| MissionError::UnknownName {
+        key,
+        value: s.to_owned(),
+        allowed: T::allowed(),
+    })
+}
+
 /// Parses an autonomy name (`remote-pilot`, `remote-autopilot`, `onboard`).
 ///
 /// # Errors
 /// [`MissionError::UnknownName`] naming `key`.
 pub fn parse_autonomy(key: &'static str, s: &str) -> Result<Autonomy, MissionError> {
-    match s {
-        "remote-pilot" => Ok(Autonomy::RemotePilot),
-        "remote-autopilot" => Ok(Autonomy::RemoteAutopilot),
-        "onboard" => Ok(Autonomy::Onboard),
-        _ => Err(MissionError::UnknownName {
-            key,
-            value: s.to_owned(),
-            allowed: "remote-pilot, remote-autopilot, onboard",
-        }),
-    }
+    parse_name(key, s)
 }
 
 /// Parses a lost-link policy name (`zero-commands`, `hold-last`,
@@ -168,16 +173,7 @@ pub fn parse_autonomy(key: &'static str, s: &str) -> Result<Autonomy, MissionErr
 /// # Errors
 /// [`MissionError::UnknownName`] naming `key`.
 pub fn parse_lost_link(key: &'static str, s: &str) -> Result<LostLinkPolicy, MissionError> {
-    match s {
-        "zero-commands" => Ok(LostLinkPolicy::ZeroCommands),
-        "hold-last" => Ok(LostLinkPolicy::HoldLast),
-        "level-hold" => Ok(LostLinkPolicy::LevelHold),
-        _ => Err(MissionError::UnknownName {
-            key,
-            value: s.to_owned(),
-            allowed: "zero-commands, hold-last, level-hold",
-        }),
-    }
+    parse_name(key, s)
 }
 
 /// Parses an arrival rule name (`paper`, `packet`).
@@ -185,15 +181,7 @@ pub fn parse_lost_link(key: &'static str, s: &str) -> Result<LostLinkPolicy, Mis
 /// # Errors
 /// [`MissionError::UnknownName`] naming `key`.
 pub fn parse_arrival(key: &'static str, s: &str) -> Result<ArrivalRule, MissionError> {
-    match s {
-        "paper" => Ok(ArrivalRule::Paper),
-        "packet" => Ok(ArrivalRule::Packet),
-        _ => Err(MissionError::UnknownName {
-            key,
-            value: s.to_owned(),
-            allowed: "paper, packet",
-        }),
-    }
+    parse_name(key, s)
 }
 
 /// The names of the built-in presets.

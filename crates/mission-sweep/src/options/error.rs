@@ -22,7 +22,7 @@ pub enum Problem {
         /// The name given.
         value: String,
         /// The allowed names.
-        allowed: &'static str,
+        allowed: String,
     },
     /// The option needs another one set to a value.
     Needs {
@@ -140,7 +140,7 @@ impl OptionError {
             Problem::Type { expected } => format!("{me} must be {expected}"),
             Problem::Unknown => format!(
                 "{me} is not a simulator option (the options: {})",
-                SimOptions::NAMES.join(", ")
+                SimOptions::names().join(", ")
             ),
         }
     }

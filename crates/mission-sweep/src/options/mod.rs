@@ -1,6 +1,12 @@
 //! The simulator's options by name: one path from the `rpas` flags (and the
 //! Python package's keywords) to a [`SimRunnerFactory`].
 //!
+//! Every option is declared once, in [`OPTIONS`] (name, kind, doc, where a
+//! manifest records it); the flags, the keywords, [`SimOptions::set`],
+//! [`SimOptions::given`] and the replay of a manifest are derived from that
+//! declaration, and what an option does is written once, where
+//! [`SimOptions::factory_over`] applies it.
+//!
 //! Every option is optional: one that is not given keeps the base
 //! configuration (the mission's own, or the benchmark's settings of `rpas
 //! fly --compat aerobench`), so the same options give the same factory in
@@ -23,15 +29,19 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+use std::collections::BTreeMap;
+
 use commlink::OvertakingRule;
-use mission_sim::mission::{parse_arrival, parse_autonomy, parse_lost_link};
-use mission_sim::{ArrivalRule, Autonomy, LostLinkPolicy, Mission, SimSettings};
+use mission_sim::{Mission, SimSettings};
+use rcp_metrics::Named;
 
 use crate::{LatencySplit, SimRunnerFactory};
 
+mod defs;
 mod error;
 mod settings;
 
+pub use defs::{OPTIONS, OptionDef, OptionKind, option};
 pub use error::{OptionError, Problem, Style};
 
 /// The integrator.
@@ -72,25 +82,13 @@ pub enum JitterKind {
     Normal,
 }
 
-/// The names each kind accepts, in order.
+/// The name table of each kind.
 macro_rules! named {
-    ($t:ty, $allowed:literal, [$($v:ident => $n:literal),+ $(,)?]) => {
-        impl $t {
-            /// The names accepted, as one string for messages.
-            pub const NAMES: &'static str = $allowed;
+    ($t:ty, [$($v:ident => $n:literal),+ $(,)?]) => {
+        impl Named for $t {
+            const ALL: &'static [Self] = &[$(Self::$v),+];
 
-            /// The value named `name`.
-            #[must_use]
-            pub fn from_name(name: &str) -> Option<Self> {
-                match name {
-                    $($n => Some(Self::$v),)+
-                    _ => None,
-                }
-            }
-
-            /// The name of the value.
-            #[must_use]
-            pub const fn name(self) -> &'static str {
+            fn name(self) -> &'static str {
                 match self {
                     $(Self::$v => $n,)+
                 }
@@ -99,20 +97,15 @@ macro_rules! named {
     };
 }
 
-named!(IntegratorKind, "dopri5, rk4", [Dopri5 => "dopri5", Rk4 => "rk4"]);
-named!(CaptureKind, "exact, grid", [Exact => "exact", Grid => "grid"]);
-named!(StationKind, "continuous, sampled", [Continuous => "continuous", Sampled => "sampled"]);
-named!(JitterKind, "none, uniform, normal", [None => "none", Uniform => "uniform", Normal => "normal"]);
+named!(IntegratorKind, [Dopri5 => "dopri5", Rk4 => "rk4"]);
+named!(CaptureKind, [Exact => "exact", Grid => "grid"]);
+named!(StationKind, [Continuous => "continuous", Sampled => "sampled"]);
+named!(JitterKind, [None => "none", Uniform => "uniform", Normal => "normal"]);
 
 /// The overtaking rules by name: `drop-stale`, `fifo`, `out-of-order`.
 #[must_use]
 pub fn overtaking_from_name(name: &str) -> Option<OvertakingRule> {
-    match name {
-        "drop-stale" => Some(OvertakingRule::DropStale),
-        "fifo" => Some(OvertakingRule::Fifo),
-        "out-of-order" => Some(OvertakingRule::DeliverOutOfOrder),
-        _ => None,
-    }
+    OvertakingRule::from_name(name)
 }
 
 /// An option's value as a front end hands it over.
@@ -126,99 +119,27 @@ pub enum OptionValue {
     Integer(u64),
 }
 
-/// Every simulator option (see the module docs); `None`: keep the base.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct SimOptions {
-    /// Autonomy split.
-    pub autonomy: Option<Autonomy>,
-    /// Lost-link policy.
-    pub lost_link: Option<LostLinkPolicy>,
-    /// Arrival rule.
-    pub arrival: Option<ArrivalRule>,
-    /// Station timing.
-    pub station: Option<StationKind>,
-    /// Frame rate of the sampled station, Hz (default 50).
-    pub frame_rate_hz: Option<f64>,
-    /// Latency jitter of the sampled station's frames.
-    pub jitter: Option<JitterKind>,
-    /// Jitter width, s.
-    pub jitter_s: Option<f64>,
-    /// What happens to an overtaken frame.
-    pub overtaking: Option<OvertakingRule>,
-    /// The packet rule's lost-link timeout, s.
-    pub lost_link_timeout_s: Option<f64>,
-    /// How `eps` splits into uplink and downlink latency.
-    pub latency_model: Option<LatencySplit>,
-    /// Link cycle rate `lambda_on + lambda_off`, 1/s.
-    pub cycle_rate: Option<f64>,
-    /// Mean outage `1 / lambda_on`, s.
-    pub mean_outage_s: Option<f64>,
-    /// Integrator.
-    pub integrator: Option<IntegratorKind>,
-    /// Dormand-Prince relative tolerance.
-    pub rtol: Option<f64>,
-    /// Dormand-Prince absolute tolerance.
-    pub atol: Option<f64>,
-    /// Dormand-Prince largest step, s.
-    pub h_max: Option<f64>,
-    /// RK4 step, s.
-    pub rk4_step: Option<f64>,
-    /// Capture detection.
-    pub capture: Option<CaptureKind>,
-    /// Capture grid rate, Hz.
-    pub capture_grid_hz: Option<f64>,
-    /// Seconds flown after the last capture.
-    pub fly_after_completion_s: Option<f64>,
-    /// Most integrator steps per run.
-    pub max_steps: Option<u64>,
-    /// Rate (Hz) of the grid on which a sweep reads the minimum altitude.
-    pub min_altitude_rate_hz: Option<f64>,
+/// A value that has been checked against its declaration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Given {
+    Name(&'static str),
+    Number(f64),
+    Integer(u64),
 }
 
-/// A name option's parser, as a function of its text.
-fn by_name<T>(
-    option: &str,
-    text: &str,
-    parse: impl Fn(&str) -> Option<T>,
-    allowed: &'static str,
-) -> Result<T, OptionError> {
-    parse(text).ok_or_else(|| {
-        OptionError::new(
-            option,
-            Problem::Name {
-                value: text.to_string(),
-                allowed,
-            },
-        )
-    })
+/// The options given (see the module docs); one not given keeps the base.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SimOptions {
+    /// By index in [`OPTIONS`], so that they list in declaration order.
+    given: BTreeMap<usize, Given>,
 }
 
 impl SimOptions {
-    /// Every option's name.
-    pub const NAMES: [&'static str; 22] = [
-        "autonomy",
-        "lost_link",
-        "arrival",
-        "station",
-        "frame_rate_hz",
-        "jitter",
-        "jitter_s",
-        "overtaking",
-        "lost_link_timeout_s",
-        "latency_model",
-        "cycle_rate",
-        "mean_outage_s",
-        "integrator",
-        "rtol",
-        "atol",
-        "h_max",
-        "rk4_step",
-        "capture",
-        "capture_grid_hz",
-        "fly_after_completion_s",
-        "max_steps",
-        "min_altitude_rate_hz",
-    ];
+    /// Every option's name, in declaration order.
+    #[must_use]
+    pub fn names() -> Vec<&'static str> {
+        OPTIONS.iter().map(|d| d.name).collect()
+    }
 
     /// Sets option `name` from `value` (names as the module docs say).
     ///
@@ -226,171 +147,74 @@ impl SimOptions {
     /// [`OptionError`] for an unknown option, a value of the wrong type or
     /// an unknown name; numbers are checked when the options are used.
     pub fn set(&mut self, name: &str, value: OptionValue) -> Result<(), OptionError> {
+        let (index, def) = option(name).ok_or_else(|| OptionError::new(name, Problem::Unknown))?;
         let wrong = |expected| OptionError::new(name, Problem::Type { expected });
-        match (name, value) {
-            (
-                "autonomy" | "lost_link" | "arrival" | "station" | "jitter" | "overtaking"
-                | "latency_model" | "integrator" | "capture",
-                OptionValue::Text(text),
-            ) => self.set_name(name, &text),
-            (
-                "autonomy" | "lost_link" | "arrival" | "station" | "jitter" | "overtaking"
-                | "latency_model" | "integrator" | "capture",
-                _,
-            ) => Err(wrong("a name")),
-            ("max_steps", OptionValue::Integer(n)) => {
-                self.max_steps = Some(n);
-                Ok(())
+        let given = match (def.kind, value) {
+            (OptionKind::Name(names), OptionValue::Text(text)) => {
+                let names = names();
+                let found = names.iter().find(|n| **n == text).copied();
+                Given::Name(found.ok_or_else(|| {
+                    OptionError::new(
+                        name,
+                        Problem::Name {
+                            value: text,
+                            allowed: names.join(", "),
+                        },
+                    )
+                })?)
             }
-            ("max_steps", _) => Err(wrong("a whole number")),
-            (_, OptionValue::Number(x)) => {
-                *self.number_slot(name)? = Some(x);
-                Ok(())
-            }
+            (OptionKind::Name(_), _) => return Err(wrong("a name")),
+            (OptionKind::Integer, OptionValue::Integer(n)) => Given::Integer(n),
+            (OptionKind::Integer, _) => return Err(wrong("a whole number")),
+            (OptionKind::Number, OptionValue::Number(x)) => Given::Number(x),
             #[allow(clippy::cast_precision_loss, reason = "a user's whole number")]
-            (_, OptionValue::Integer(n)) => {
-                *self.number_slot(name)? = Some(n as f64);
-                Ok(())
-            }
-            (_, OptionValue::Text(_)) => {
-                self.number_slot(name)?;
-                Err(wrong("a number"))
-            }
-        }
-    }
-
-    /// Sets the name option `name` from `text`.
-    fn set_name(&mut self, name: &str, text: &str) -> Result<(), OptionError> {
-        let bad = |allowed| {
-            OptionError::new(
-                name,
-                Problem::Name {
-                    value: text.to_string(),
-                    allowed,
-                },
-            )
+            (OptionKind::Number, OptionValue::Integer(n)) => Given::Number(n as f64),
+            (OptionKind::Number, OptionValue::Text(_)) => return Err(wrong("a number")),
         };
-        match name {
-            "autonomy" => {
-                self.autonomy = Some(
-                    parse_autonomy("autonomy", text)
-                        .map_err(|_| bad("remote-pilot, remote-autopilot, onboard"))?,
-                );
-            }
-            "lost_link" => {
-                self.lost_link = Some(
-                    parse_lost_link("lost_link", text)
-                        .map_err(|_| bad("zero-commands, hold-last, level-hold"))?,
-                );
-            }
-            "arrival" => {
-                self.arrival =
-                    Some(parse_arrival("arrival", text).map_err(|_| bad("paper, packet"))?);
-            }
-            "station" => {
-                self.station = Some(by_name(
-                    name,
-                    text,
-                    StationKind::from_name,
-                    StationKind::NAMES,
-                )?);
-            }
-            "jitter" => {
-                self.jitter = Some(by_name(
-                    name,
-                    text,
-                    JitterKind::from_name,
-                    JitterKind::NAMES,
-                )?);
-            }
-            "overtaking" => {
-                self.overtaking = Some(by_name(
-                    name,
-                    text,
-                    overtaking_from_name,
-                    "drop-stale, fifo, out-of-order",
-                )?);
-            }
-            "latency_model" => {
-                self.latency_model = Some(by_name(
-                    name,
-                    text,
-                    LatencySplit::from_name,
-                    "symmetric, round-trip, uplink-only, downlink-only",
-                )?);
-            }
-            "integrator" => {
-                self.integrator = Some(by_name(
-                    name,
-                    text,
-                    IntegratorKind::from_name,
-                    IntegratorKind::NAMES,
-                )?);
-            }
-            "capture" => {
-                self.capture = Some(by_name(
-                    name,
-                    text,
-                    CaptureKind::from_name,
-                    CaptureKind::NAMES,
-                )?);
-            }
-            _ => return Err(OptionError::new(name, Problem::Unknown)),
-        }
+        self.given.insert(index, given);
         Ok(())
     }
 
-    /// The slot of a numeric option.
-    fn number_slot(&mut self, name: &str) -> Result<&mut Option<f64>, OptionError> {
-        Ok(match name {
-            "frame_rate_hz" => &mut self.frame_rate_hz,
-            "jitter_s" => &mut self.jitter_s,
-            "lost_link_timeout_s" => &mut self.lost_link_timeout_s,
-            "cycle_rate" => &mut self.cycle_rate,
-            "mean_outage_s" => &mut self.mean_outage_s,
-            "rtol" => &mut self.rtol,
-            "atol" => &mut self.atol,
-            "h_max" => &mut self.h_max,
-            "rk4_step" => &mut self.rk4_step,
-            "capture_grid_hz" => &mut self.capture_grid_hz,
-            "fly_after_completion_s" => &mut self.fly_after_completion_s,
-            "min_altitude_rate_hz" => &mut self.min_altitude_rate_hz,
-            _ => return Err(OptionError::new(name, Problem::Unknown)),
-        })
-    }
-
-    /// The names of the options given.
+    /// The names of the options given, in declaration order.
     #[must_use]
     pub fn given(&self) -> Vec<&'static str> {
-        let flags = [
-            self.autonomy.is_some(),
-            self.lost_link.is_some(),
-            self.arrival.is_some(),
-            self.station.is_some(),
-            self.frame_rate_hz.is_some(),
-            self.jitter.is_some(),
-            self.jitter_s.is_some(),
-            self.overtaking.is_some(),
-            self.lost_link_timeout_s.is_some(),
-            self.latency_model.is_some(),
-            self.cycle_rate.is_some(),
-            self.mean_outage_s.is_some(),
-            self.integrator.is_some(),
-            self.rtol.is_some(),
-            self.atol.is_some(),
-            self.h_max.is_some(),
-            self.rk4_step.is_some(),
-            self.capture.is_some(),
-            self.capture_grid_hz.is_some(),
-            self.fly_after_completion_s.is_some(),
-            self.max_steps.is_some(),
-            self.min_altitude_rate_hz.is_some(),
-        ];
-        Self::NAMES
-            .iter()
-            .zip(flags)
-            .filter_map(|(n, g)| g.then_some(*n))
-            .collect()
+        self.given.keys().map(|&i| OPTIONS[i].name).collect()
+    }
+
+    /// Whether option `name` is given.
+    fn is_given(&self, name: &str) -> bool {
+        self.value(name).is_some()
+    }
+
+    fn value(&self, name: &str) -> Option<Given> {
+        let found = option(name);
+        debug_assert!(found.is_some(), "{name} is not declared in OPTIONS");
+        found.and_then(|(i, _)| self.given.get(&i).copied())
+    }
+
+    /// The number given for option `name`.
+    fn number(&self, name: &str) -> Option<f64> {
+        match self.value(name)? {
+            Given::Number(x) => Some(x),
+            _ => None,
+        }
+    }
+
+    /// The whole number given for option `name`.
+    fn integer(&self, name: &str) -> Option<u64> {
+        match self.value(name)? {
+            Given::Integer(n) => Some(n),
+            _ => None,
+        }
+    }
+
+    /// The value named for option `name` (checked against `T`'s names when
+    /// it was set).
+    fn choice<T: Named>(&self, name: &str) -> Option<T> {
+        match self.value(name)? {
+            Given::Name(n) => T::from_name(n),
+            _ => None,
+        }
     }
 
     /// The runner factory of `mission` with these options over its own
@@ -417,10 +241,10 @@ impl SimOptions {
             f.settings = base;
         }
         f.settings = self.settings_over(f.settings)?;
-        if let Some(split) = self.latency_model {
+        if let Some(split) = self.choice::<LatencySplit>("latency_model") {
             f.latency = split;
         }
-        if let Some(rate) = self.min_altitude_rate_hz {
+        if let Some(rate) = self.number("min_altitude_rate_hz") {
             if !(rate.is_finite() && rate > 0.0 && rate <= 1000.0) {
                 return Err(OptionError::range(
                     "min_altitude_rate_hz",

@@ -1,7 +1,7 @@
 //! Options by name against the factory they build, and their errors.
 
-use mission_sim::CaptureCheck;
 use mission_sim::integrate::Method;
+use mission_sim::{CaptureCheck, LostLinkPolicy};
 
 use super::*;
 
@@ -74,4 +74,46 @@ fn bad_options_name_themselves_in_either_style() {
     o.set("jitter_s", OptionValue::Number(0.01)).unwrap();
     let e = o.factory(Mission::paper_s2()).unwrap_err();
     assert_eq!(e.render(Style::Flag), "--jitter-s needs --station sampled");
+}
+
+#[test]
+fn each_link_family_option_excludes_the_others() {
+    let mut o = SimOptions::default();
+    o.set("outage_rate_per_s", OptionValue::Number(4.0))
+        .unwrap();
+    let f = o.factory(Mission::paper_s2()).unwrap();
+    assert_eq!(f.mean_outage_s(), Some(0.25));
+    o.set("cycle_rate", OptionValue::Integer(2)).unwrap();
+    let e = o.factory(Mission::paper_s2()).unwrap_err();
+    assert_eq!(
+        e.render(Style::Flag),
+        "--cycle-rate cannot be combined with --outage-rate-per-s"
+    );
+    let mut o = SimOptions::default();
+    o.set("mean_outage_s", OptionValue::Number(-1.0)).unwrap();
+    let e = o.factory(Mission::paper_s2()).unwrap_err();
+    assert_eq!(
+        e.render(Style::Keyword),
+        "mean_outage_s must be finite and > 0 s, got -1"
+    );
+}
+
+#[test]
+fn every_name_option_lists_the_names_of_its_one_table() {
+    for def in OPTIONS {
+        if let OptionKind::Name(names) = def.kind {
+            let names = names();
+            assert!(!names.is_empty(), "{}", def.name);
+            for n in &names {
+                let mut o = SimOptions::default();
+                o.set(def.name, OptionValue::Text((*n).into())).unwrap();
+                assert_eq!(o.given(), [def.name]);
+            }
+            let e = SimOptions::default()
+                .set(def.name, OptionValue::Text("nope".into()))
+                .unwrap_err();
+            assert!(e.to_string().contains(&names.join(", ")), "{e}");
+        }
+    }
+    assert_eq!(SimOptions::names().len(), OPTIONS.len());
 }

@@ -43,10 +43,10 @@ fn a_flight_error_keeps_the_simulators_error_as_its_source() {
 
 #[test]
 fn an_option_error_keeps_the_simulators_error_as_its_source() {
-    let options = SimOptions {
-        rtol: Some(0.5),
-        ..SimOptions::default()
-    };
+    let mut options = SimOptions::default();
+    options
+        .set("rtol", mission_sweep::options::OptionValue::Number(0.5))
+        .unwrap();
     let err = options.factory(Mission::paper_s2()).unwrap_err();
     assert_eq!(err.to_string(), "rtol must be in [1e-14, 0.1], got 0.5");
     let sim = err
