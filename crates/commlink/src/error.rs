@@ -72,6 +72,32 @@ pub enum LinkError {
         /// The oldest time still held (s).
         oldest_s: f64,
     },
+    /// A link log cannot be read: which log, where in it and which field.
+    #[error("{log}, {at}: `{field}` {reason}")]
+    Log {
+        /// The log's name (its file).
+        log: String,
+        /// Where: `line 12` or `byte 4096`.
+        at: String,
+        /// The field at fault.
+        field: &'static str,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A measured link's record is shorter than a flight.
+    #[error(
+        "{log} is {} s long, shorter than the flight's {} s horizon; allow wrapping (`wrap = true`) or fly a shorter mission",
+        Compact(*.duration_s),
+        Compact(*.horizon_s)
+    )]
+    LogTooShort {
+        /// The log's name.
+        log: String,
+        /// The record's length (s).
+        duration_s: f64,
+        /// The flight's trace horizon (s).
+        horizon_s: f64,
+    },
     /// A bounded buffer is full: more messages in flight than `max_in_flight`.
     #[error("`max_in_flight` = {capacity} messages are already in flight")]
     InFlightFull {

@@ -19,9 +19,14 @@
 //! - [`LinkModel`], the seam simulators see: `availability()` and
 //!   `sample_trace_into(horizon_s, rng, out)`; implemented by
 //!   [`MarkovLink`] (the paper's CTMC, built from `rcp_metrics::LinkRates`),
-//!   [`SemiMarkovLink`] (Weibull, log-normal or exponential [`DwellLaw`]s)
-//!   and [`GilbertElliott`] (per-packet good/bad chain, [`GeParams`], with
-//!   the exact mapping [`GeParams::from_ctmc`]);
+//!   [`SemiMarkovLink`] (Weibull, log-normal, exponential or empirical
+//!   [`DwellLaw`]s), [`GilbertElliott`] (per-packet good/bad chain,
+//!   [`GeParams`], with the exact mapping [`GeParams::from_ctmc`]) and
+//!   [`MeasuredLink`] (the record of a real link from a switch or packet
+//!   log, flown by windows);
+//! - [`LinkSpec`], a link as data (`serde`: a mission file's `[link]`
+//!   table, a sweep manifest), what the availability axis `P_A` means for
+//!   each family, and [`AnyLink`], the model it builds for one sample;
 //! - [`LinkTrace`], a sampled `X(t)` on `[0, horizon_s]` stored as switching
 //!   times: [`LinkTrace::is_on`], [`LinkTrace::next_switch_after`],
 //!   [`LinkTrace::is_on_throughout`], [`LinkTrace::mask`] (the paper's square
@@ -77,10 +82,12 @@ mod gilbert_elliott;
 pub mod importance;
 mod latency;
 mod markov;
+mod measured;
 mod model;
 mod sampling;
 pub mod seed;
 mod semi_markov;
+mod spec;
 mod trace;
 
 pub use channel::{
@@ -91,7 +98,9 @@ pub use error::{LinkError, Result};
 pub use gilbert_elliott::{GeParams, GilbertElliott};
 pub use latency::{LatencyModel, LinkLatency, OvertakingRule, TruncatedNormal};
 pub use markov::MarkovLink;
+pub use measured::{LatencyStats, MeasuredLink, Window};
 pub use model::{LinkModel, StartState};
 pub use seed::{SampleRng, Substream, sample_rng, substream_rng};
 pub use semi_markov::{DwellLaw, SemiMarkovLink};
+pub use spec::{AnyLink, DwellSpec, LinkSpec, LogFormat};
 pub use trace::{LinkTrace, MAX_MASK_LEN, TraceCursor};

@@ -6,8 +6,10 @@ use crate::error::Result;
 use crate::seed::{SampleRng, Substream, substream_rng};
 use crate::trace::LinkTrace;
 
-/// The state of the link at `t = 0`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// The state of the link at `t = 0` (named `on`, `off`, `stationary` in
+/// files and flags).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum StartState {
     /// On at `t = 0` (the paper's simulations; `P_A(t)` and `P_C` are
     /// conditioned on it). The default.
@@ -19,6 +21,18 @@ pub enum StartState {
     /// dwell drawn from the stationary residual-life law (for a Markov link,
     /// the ordinary dwell law), so that the whole trace is stationary.
     Stationary,
+}
+
+impl rcp_metrics::Named for StartState {
+    const ALL: &'static [Self] = &[Self::On, Self::Off, Self::Stationary];
+
+    fn name(self) -> &'static str {
+        match self {
+            Self::On => "on",
+            Self::Off => "off",
+            Self::Stationary => "stationary",
+        }
+    }
 }
 
 /// A model of link availability that can sample on/off traces.

@@ -1,5 +1,7 @@
 //! A semi-Markov (alternating renewal) link with non-exponential dwell times.
 
+use std::sync::Arc;
+
 use rand::RngExt;
 use rcp_metrics::Probability;
 
@@ -12,15 +14,30 @@ use crate::trace::LinkTrace;
 /// The law of one dwell time (an on period or an outage), in seconds.
 ///
 /// Built only through its validating constructors. Sampling is by inversion
-/// (exponential, Weibull) or Box-Muller (log-normal), see each constructor.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// (exponential, Weibull), Box-Muller (log-normal) or resampling (the
+/// empirical law of measured durations), see each constructor.
+#[derive(Debug, Clone, PartialEq)]
 pub struct DwellLaw(Law);
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 enum Law {
-    Exponential { rate_per_s: f64 },
-    Weibull { shape: f64, scale_s: f64 },
-    LogNormal { mu: f64, sigma: f64 },
+    Exponential {
+        rate_per_s: f64,
+    },
+    Weibull {
+        shape: f64,
+        scale_s: f64,
+    },
+    LogNormal {
+        mu: f64,
+        sigma: f64,
+    },
+    /// Measured durations (s) and their running sums (for the
+    /// length-biased draw of the residual life).
+    Empirical {
+        durations_s: Arc<[f64]>,
+        cumulative_s: Arc<[f64]>,
+    },
 }
 
 impl DwellLaw {
@@ -95,10 +112,78 @@ impl DwellLaw {
         Self::log_normal(mean_s.ln() - 0.5 * sigma2, sigma2.sqrt())
     }
 
+    /// The empirical law of measured durations `durations_s` (s): each
+    /// draw is one of them, uniformly (the measured distribution, resampled).
+    ///
+    /// # Errors
+    /// [`LinkError::OutOfRange`] naming `durations_s` unless it holds at
+    /// least one duration and every one is finite and `> 0`.
+    pub fn empirical(durations_s: &[f64]) -> Result<Self> {
+        if durations_s.is_empty() {
+            return Err(LinkError::OutOfRange {
+                field: "durations_s",
+                value: f64::NAN,
+                allowed: "at least one measured duration",
+            });
+        }
+        for &d in durations_s {
+            positive(
+                "durations_s",
+                d,
+                "measured durations, each finite and > 0 s",
+            )?;
+        }
+        let mut sum = 0.0;
+        let cumulative_s: Vec<f64> = durations_s
+            .iter()
+            .map(|d| {
+                sum += d;
+                sum
+            })
+            .collect();
+        Ok(Self(Law::Empirical {
+            durations_s: durations_s.into(),
+            cumulative_s: cumulative_s.into(),
+        }))
+    }
+
+    /// The same family with every duration multiplied by `factor` (> 0):
+    /// the mean scales by `factor`, the shape is kept.
+    ///
+    /// # Errors
+    /// [`LinkError::OutOfRange`] naming `factor` unless it is finite and
+    /// `> 0`, or the scaled law's parameter when it leaves its range.
+    pub fn scaled(&self, factor: f64) -> Result<Self> {
+        let factor = positive("factor", factor, "finite and > 0")?;
+        match &self.0 {
+            Law::Exponential { rate_per_s } => Self::exponential(rate_per_s / factor),
+            Law::Weibull { shape, scale_s } => Self::weibull(*shape, scale_s * factor),
+            Law::LogNormal { mu, sigma } => Self::log_normal(mu + factor.ln(), *sigma),
+            Law::Empirical { durations_s, .. } => {
+                Self::empirical(&durations_s.iter().map(|d| d * factor).collect::<Vec<_>>())
+            }
+        }
+    }
+
+    /// The law's name: `exponential`, `weibull`, `lognormal`, `empirical`.
+    #[must_use]
+    pub const fn name(&self) -> &'static str {
+        match self.0 {
+            Law::Exponential { .. } => "exponential",
+            Law::Weibull { .. } => "weibull",
+            Law::LogNormal { .. } => "lognormal",
+            Law::Empirical { .. } => "empirical",
+        }
+    }
+
     /// The mean dwell time `E[T]` (s).
     #[must_use]
     pub fn mean_s(&self) -> f64 {
-        match self.0 {
+        match &self.0 {
+            Law::Empirical {
+                durations_s,
+                cumulative_s,
+            } => cumulative_s.last().copied().unwrap_or(0.0) / durations_s.len() as f64,
             Law::Exponential { rate_per_s } => 1.0 / rate_per_s,
             Law::Weibull { shape, scale_s } => scale_s * gamma_fn(1.0 + 1.0 / shape),
             Law::LogNormal { mu, sigma } => (mu + 0.5 * sigma * sigma).exp(),
@@ -107,10 +192,13 @@ impl DwellLaw {
 
     /// One dwell time (s).
     pub fn sample_s(&self, rng: &mut SampleRng) -> f64 {
-        match self.0 {
-            Law::Exponential { rate_per_s } => exponential(rng, rate_per_s),
+        match &self.0 {
+            Law::Exponential { rate_per_s } => exponential(rng, *rate_per_s),
             Law::Weibull { shape, scale_s } => scale_s * (-open_unit(rng).ln()).powf(1.0 / shape),
-            Law::LogNormal { mu, sigma } => sigma.mul_add(standard_normal(rng), mu).exp(),
+            Law::LogNormal { mu, sigma } => sigma.mul_add(standard_normal(rng), *mu).exp(),
+            Law::Empirical { durations_s, .. } => {
+                durations_s[rng.random_range(0..durations_s.len())]
+            }
         }
     }
 
@@ -118,17 +206,30 @@ impl DwellLaw {
     /// from a random time): `U L` with `U ~ Uniform(0, 1]` and `L` from the
     /// length-biased law `t f(t) / E[T]`. For Weibull(`k`, `lambda_s`),
     /// `L = lambda_s G^{1/k}` with `G ~ Gamma(1 + 1/k)`; for log-normal,
-    /// `L` is log-normal with `mu + sigma^2`; the exponential is memoryless.
+    /// `L` is log-normal with `mu + sigma^2`; for the empirical law, `L` is
+    /// a measured duration drawn with probability proportional to its
+    /// length; the exponential is memoryless.
     pub fn sample_residual_s(&self, rng: &mut SampleRng) -> f64 {
-        match self.0 {
-            Law::Exponential { rate_per_s } => exponential(rng, rate_per_s),
+        match &self.0 {
+            Law::Exponential { rate_per_s } => exponential(rng, *rate_per_s),
+            Law::Empirical {
+                durations_s,
+                cumulative_s,
+            } => {
+                let total = cumulative_s.last().copied().unwrap_or(0.0);
+                let u = rng.random::<f64>() * total;
+                let i = cumulative_s
+                    .partition_point(|&c| c <= u)
+                    .min(durations_s.len() - 1);
+                open_unit(rng) * durations_s[i]
+            }
             Law::Weibull { shape, scale_s } => {
                 let g = gamma_at_least_one(rng, 1.0 + 1.0 / shape);
                 open_unit(rng) * scale_s * g.powf(1.0 / shape)
             }
             Law::LogNormal { mu, sigma } => {
                 let l = sigma
-                    .mul_add(standard_normal(rng), sigma.mul_add(sigma, mu))
+                    .mul_add(standard_normal(rng), sigma.mul_add(*sigma, *mu))
                     .exp();
                 open_unit(rng) * l
             }
@@ -143,7 +244,7 @@ impl DwellLaw {
 /// With exponential laws of rates `lambda_off` (on) and `lambda_on` (off) it
 /// is the paper's [`crate::MarkovLink`] (same law; a different stream of
 /// draws only for [`StartState::Stationary`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct SemiMarkovLink {
     /// Law of the on durations `T_on`.
     pub on: DwellLaw,
@@ -167,7 +268,7 @@ impl SemiMarkovLink {
 
     /// The same link with another start state.
     #[must_use]
-    pub const fn with_start(self, start: StartState) -> Self {
+    pub fn with_start(self, start: StartState) -> Self {
         Self { start, ..self }
     }
 }
@@ -191,7 +292,7 @@ impl LinkModel for SemiMarkovLink {
             StartState::Off => false,
             StartState::Stationary => rng.random::<f64>() < self.availability().get(),
         };
-        let (on_law, off_law) = (self.on, self.off);
+        let (on_law, off_law) = (&self.on, &self.off);
         fill_alternating(out, initial_on, horizon_s, |on, first| {
             let law = if on { on_law } else { off_law };
             if first && stationary {
