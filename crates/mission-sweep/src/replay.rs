@@ -44,7 +44,9 @@ fn recorded<'a>(r: &'a Value, path: &str) -> Option<&'a Value> {
 fn option_value(def: &OptionDef, v: &Value) -> Result<OptionValue, SweepError> {
     let path = def.manifest.replace('/', ".");
     match (def.kind, v) {
-        (OptionKind::Name(_), Value::String(s)) => Ok(OptionValue::Text(s.clone())),
+        (OptionKind::Name(_) | OptionKind::Path, Value::String(s)) => {
+            Ok(OptionValue::Text(s.clone()))
+        }
         (OptionKind::Integer, _) => v
             .as_u64()
             .map(OptionValue::Integer)
@@ -53,7 +55,7 @@ fn option_value(def: &OptionDef, v: &Value) -> Result<OptionValue, SweepError> {
             .as_f64()
             .map(OptionValue::Number)
             .ok_or_else(|| rebuild(&path, "not a number")),
-        (OptionKind::Name(_), _) => Err(rebuild(&path, "not a name")),
+        (OptionKind::Name(_) | OptionKind::Path, _) => Err(rebuild(&path, "not a name")),
     }
 }
 
@@ -131,6 +133,8 @@ mod tests {
     #[test]
     fn every_declared_option_is_recorded_where_its_declaration_says() {
         let text = |s: &str| OptionValue::Text(s.into());
+        let link = std::env::temp_dir().join(format!("rpas-replay-{}.toml", std::process::id()));
+        std::fs::write(&link, "family = \"markov\"\nstart = \"stationary\"\n").unwrap();
         let configurations = [
             vec![
                 ("station", text("sampled")),
@@ -157,6 +161,7 @@ mod tests {
                 ("atol", OptionValue::Number(1e-7)),
                 ("h_max", OptionValue::Number(0.2)),
                 ("outage_rate_per_s", OptionValue::Number(3.0)),
+                ("link", text(link.to_str().unwrap())),
             ],
         ];
         let mut seen = std::collections::BTreeSet::new();
@@ -180,5 +185,6 @@ mod tests {
             .map(|d| d.name)
             .collect();
         assert!(unseen.is_empty(), "untested: {unseen:?}");
+        std::fs::remove_file(link).unwrap();
     }
 }

@@ -23,6 +23,7 @@ use commlink::{LinkTrace, MarkovLink, StartState, Substream, substream_rng};
 use rcp_metrics::{LinkFamily, Named};
 use serde_json::json;
 
+use crate::LinkChoice;
 use crate::rare::{ImportanceLink, TraceWeight};
 use crate::{FailureKind, RunnerError, RunnerFactory, SampleResult, SampleRunner, SampleSpec};
 use mission_sim::integrate::Method;
@@ -107,6 +108,8 @@ pub struct SimRunnerFactory {
     /// The importance-sampled link flown instead of the nominal Markov
     /// link (see [`crate::rare`]). By default `None`: the nominal link.
     pub importance: Option<ImportanceLink>,
+    /// The link flown. By default the paper's Markov chain starting on.
+    pub link: LinkChoice,
 }
 
 impl SimRunnerFactory {
@@ -120,6 +123,7 @@ impl SimRunnerFactory {
             latency: LatencySplit::Symmetric,
             min_altitude_rate_hz: 10.0,
             importance: None,
+            link: LinkChoice::default(),
         }
     }
 
@@ -168,6 +172,7 @@ impl SimRunnerFactory {
             alt_floor_ft: self.mission.envelope.alt_min_ft,
             trajectory: Trajectory::new(self.min_altitude_rate_hz),
             importance: self.importance,
+            link: self.link.clone(),
             scratch: LinkTrace::default(),
         })
     }
@@ -177,9 +182,13 @@ impl SimRunnerFactory {
 /// definition, so that a resume or merge with an edited mission file is
 /// refused even when its name is unchanged.
 fn mission_digest(mission: &Mission) -> String {
-    let text = format!("{mission:?}");
+    fnv1a_hex(format!("{mission:?}").as_bytes())
+}
+
+/// The 64-bit FNV-1a hash of `bytes`, as 16 hex digits.
+pub(crate) fn fnv1a_hex(bytes: &[u8]) -> String {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.bytes() {
+    for &b in bytes {
         h ^= u64::from(b);
         h = h.wrapping_mul(0x0000_0100_0000_01b3);
     }
@@ -247,6 +256,10 @@ impl RunnerFactory for SimRunnerFactory {
         if let (Some(link), Some(map)) = (self.importance, description.as_object_mut()) {
             map.insert("importance".into(), link.describe());
         }
+        // Likewise only a sweep of another link than the paper's records it.
+        if let (false, Some(map)) = (self.link.is_paper_default(), description.as_object_mut()) {
+            map.insert("link".into(), self.link.describe());
+        }
         description
     }
 }
@@ -260,6 +273,7 @@ pub struct SimRunner {
     alt_floor_ft: f64,
     trajectory: Trajectory,
     importance: Option<ImportanceLink>,
+    link: LinkChoice,
     /// A trace buffer for [`SimRunner::trace_weight`].
     scratch: LinkTrace,
 }
@@ -276,7 +290,7 @@ impl SimRunner {
         let trajectory = Some(&mut self.trajectory);
         fly(
             &mut self.sim,
-            self.link_family,
+            &self.link,
             self.importance,
             sample,
             split,
@@ -301,7 +315,7 @@ impl SimRunner {
     ) -> Result<RunSummary, SimError> {
         fly(
             &mut self.sim,
-            self.link_family,
+            &self.link,
             self.importance,
             sample,
             latencies_s,
@@ -409,18 +423,22 @@ impl SimRunner {
 /// `(eps_up_s, eps_down_s)`.
 fn fly(
     sim: &mut Simulator,
-    family: LinkFamily,
+    link: &LinkChoice,
     importance: Option<ImportanceLink>,
     sample: &SampleSpec,
     (eps_up_s, eps_down_s): (f64, f64),
     trajectory: Option<&mut Trajectory>,
 ) -> Result<RunSummary, SimError> {
-    let rates = family.with_availability(sample.p_a)?;
+    let rates = sim.settings().link_family.with_availability(sample.p_a)?;
     let (seed, index) = (sample.master_seed, sample.index);
     match importance {
-        None => {
+        None if link.is_paper_default() => {
             let link = MarkovLink::new(rates, StartState::On);
             sim.fly_link(&link, eps_up_s, eps_down_s, seed, index, trajectory)
+        }
+        None => {
+            let model = link.model(sample.p_a, sim.settings())?;
+            sim.fly_link(&model, eps_up_s, eps_down_s, seed, index, trajectory)
         }
         Some(importance) => {
             let link = importance.sampler(rates)?;

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
+use commlink::LinkModel;
 use mission_report::plot::{FlightFrame, flight_figure};
 use mission_sim::{Outcome, SimSettings, Trajectory};
 use mission_sweep::flight::{FlightError, FlightRequest, Flown, configuration, flight_json, fly};
@@ -344,6 +345,21 @@ fn print_text(flight: &Flight, flown: &Flown) -> Result<()> {
         "configuration  {}",
         configuration(&flight.request.factory.settings)
     )?;
+    let link = &flight.request.factory.link;
+    if let Some(file) = &link.file {
+        let measured = link.measured.as_ref().map_or(String::new(), |m| {
+            format!(
+                " (on {:.1} % of its {} s, {} outages)",
+                100.0 * m.availability().get(),
+                m.duration_s(),
+                m.outages_s().len()
+            )
+        });
+        outln!(
+            "link file      {} link of {file}{measured}",
+            link.spec.family()
+        )?;
+    }
     outln!(
         "link           P_A = {}, eps up {} s, eps down {} s, seed {} sample {}",
         flight.request.spec.p_a,

@@ -26,7 +26,7 @@ pub(crate) struct SimArgs {
 /// checks it.
 fn parse(def: &'static OptionDef, text: &str) -> std::result::Result<OptionValue, String> {
     let value = match def.kind {
-        OptionKind::Name(_) => OptionValue::Text(text.to_string()),
+        OptionKind::Name(_) | OptionKind::Path => OptionValue::Text(text.to_string()),
         OptionKind::Number => OptionValue::Number(
             text.parse()
                 .map_err(|_| format!("must be a number, got {text:?}"))?,

@@ -22,6 +22,8 @@ pub enum OptionKind {
     Number,
     /// A whole number.
     Integer,
+    /// A file's path.
+    Path,
 }
 
 /// One option's declaration.
@@ -234,6 +236,15 @@ pub static OPTIONS: &[OptionDef] = &[
         value_name: "N",
         doc: "Most integrator steps per run, >= 1 (default 2000000).",
         manifest: "max_steps",
+        conflicts: &[],
+    },
+    OptionDef {
+        name: "link",
+        kind: OptionKind::Path,
+        value_name: "FILE",
+        doc: "The link flown instead of the Markov chain: a link file (TOML; docs/links.md: \
+              markov, semi-markov, gilbert-elliott or the replay of a measured log).",
+        manifest: "link/file",
         conflicts: &[],
     },
     number(

@@ -41,6 +41,11 @@ pub enum Problem {
         /// What is expected.
         expected: &'static str,
     },
+    /// A value that cannot be used, and why (a file that cannot be read).
+    Invalid {
+        /// Why.
+        reason: String,
+    },
     /// No such option.
     Unknown,
 }
@@ -138,6 +143,7 @@ impl OptionError {
                 format!("{me} cannot be combined with {}", spelled(other, style))
             }
             Problem::Type { expected } => format!("{me} must be {expected}"),
+            Problem::Invalid { reason } => format!("{me}: {reason}"),
             Problem::Unknown => format!(
                 "{me} is not a simulator option (the options: {})",
                 SimOptions::names().join(", ")

@@ -35,7 +35,7 @@ use commlink::OvertakingRule;
 use mission_sim::{Mission, SimSettings};
 use rcp_metrics::Named;
 
-use crate::{LatencySplit, SimRunnerFactory};
+use crate::{LatencySplit, LinkChoice, SimRunnerFactory};
 
 mod defs;
 mod error;
@@ -120,9 +120,10 @@ pub enum OptionValue {
 }
 
 /// A value that has been checked against its declaration.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 enum Given {
     Name(&'static str),
+    Path(String),
     Number(f64),
     Integer(u64),
 }
@@ -164,6 +165,8 @@ impl SimOptions {
                 })?)
             }
             (OptionKind::Name(_), _) => return Err(wrong("a name")),
+            (OptionKind::Path, OptionValue::Text(path)) => Given::Path(path),
+            (OptionKind::Path, _) => return Err(wrong("a file path")),
             (OptionKind::Integer, OptionValue::Integer(n)) => Given::Integer(n),
             (OptionKind::Integer, _) => return Err(wrong("a whole number")),
             (OptionKind::Number, OptionValue::Number(x)) => Given::Number(x),
@@ -186,16 +189,16 @@ impl SimOptions {
         self.value(name).is_some()
     }
 
-    fn value(&self, name: &str) -> Option<Given> {
+    fn value(&self, name: &str) -> Option<&Given> {
         let found = option(name);
         debug_assert!(found.is_some(), "{name} is not declared in OPTIONS");
-        found.and_then(|(i, _)| self.given.get(&i).copied())
+        found.and_then(|(i, _)| self.given.get(&i))
     }
 
     /// The number given for option `name`.
     fn number(&self, name: &str) -> Option<f64> {
         match self.value(name)? {
-            Given::Number(x) => Some(x),
+            Given::Number(x) => Some(*x),
             _ => None,
         }
     }
@@ -203,7 +206,15 @@ impl SimOptions {
     /// The whole number given for option `name`.
     fn integer(&self, name: &str) -> Option<u64> {
         match self.value(name)? {
-            Given::Integer(n) => Some(n),
+            Given::Integer(n) => Some(*n),
+            _ => None,
+        }
+    }
+
+    /// The path given for option `name`.
+    fn path(&self, name: &str) -> Option<&str> {
+        match self.value(name)? {
+            Given::Path(p) => Some(p),
             _ => None,
         }
     }
@@ -254,6 +265,13 @@ impl SimOptions {
             }
             f.min_altitude_rate_hz = rate;
         }
+        if let Some(path) = self.path("link") {
+            f.link = LinkChoice::from_file(path)
+                .map_err(|reason| OptionError::new("link", Problem::Invalid { reason }))?;
+        }
+        f.link
+            .check(&f.settings)
+            .map_err(|reason| OptionError::new("link", Problem::Invalid { reason }))?;
         Ok(f)
     }
 }

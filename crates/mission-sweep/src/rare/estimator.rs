@@ -290,6 +290,11 @@ pub fn estimate_failure_probability(
     progress: &(dyn Fn(&str) -> Box<dyn Progress> + Sync),
 ) -> Result<RareEventResult, RareEventError> {
     settings.validate()?;
+    if !factory.link.is_paper_default() {
+        return Err(RareEventError::Untiltable {
+            family: factory.link.spec.family(),
+        });
+    }
     if settings.forcing && matches!(factory.settings.station, Station::Sampled(_)) {
         return Err(RareEventError::Setting {
             field: "forcing",

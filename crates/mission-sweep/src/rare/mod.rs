@@ -73,6 +73,16 @@ pub enum RareEventError {
         /// The allowed range.
         allowed: &'static str,
     },
+    /// The link cannot be tilted: only the paper's Markov link (starting
+    /// on) is importance-sampled; other families are refused, never
+    /// estimated silently by plain sampling.
+    #[error(
+        "--link: the importance sampler tilts only the paper's Markov link (starting on), not a {family} link; estimate it with plain sampling (rpas sweep) instead"
+    )]
+    Untiltable {
+        /// The link's family.
+        family: &'static str,
+    },
     /// The simulator refused its settings or a run.
     #[error(transparent)]
     Sim(#[from] mission_sim::SimError),

@@ -5,6 +5,7 @@
 mod common;
 mod driver;
 mod error_sources;
+mod links;
 mod manifest_pin;
 mod rare;
 mod rare_events;

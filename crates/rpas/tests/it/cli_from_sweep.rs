@@ -205,3 +205,30 @@ fn fly_takes_the_sweep_flags_and_checks_their_combinations() {
     assert_eq!(v["autonomy"], "onboard");
     assert!(!v["configuration"].as_str().unwrap().contains("grid"));
 }
+
+/// A sweep over the user's own link (`--link FILE`): every row is flown
+/// again from the manifest, which names the link file.
+#[test]
+fn a_row_of_a_semi_markov_link_sweep_is_flown_again_bit_for_bit() {
+    let dir = scratch("semi-markov");
+    std::fs::create_dir_all(&dir).unwrap();
+    let link = dir.join("outages.toml");
+    std::fs::write(
+        &link,
+        "family = \"semi-markov\"\non = { law = \"weibull\", shape = 0.6 }\noff = { law = \"lognormal\", mean_s = 1.5, cv = 2.0 }\n",
+    )
+    .unwrap();
+    let out = dir.join("sweep");
+    let rows = sweep(&out, "6", &["--link", link.to_str().unwrap()]);
+    let d = out.to_str().unwrap();
+    for row in &rows {
+        let i = row.spec.index.to_string();
+        let v = json(&["fly", "--from-sweep", d, "--sample", &i, "--json"]);
+        assert_eq!(v["from_sweep"]["row_matches"], true, "sample {i}: {v}");
+        assert_eq!(v["success"], row.result.success, "sample {i}");
+    }
+    assert_bad(
+        &["fly", "--link", "/nonexistent.toml"],
+        "--link: cannot read",
+    );
+}

@@ -1,0 +1,153 @@
+//! The link a sweep flies: the paper's Markov chain by default, or the
+//! [`LinkSpec`] of a link file (`docs/links.md`), with the record of a
+//! replayed log loaded once and shared by every worker.
+//!
+//! A link file is TOML with the spec's keys at the top level:
+//!
+//! ```toml
+//! family = "semi-markov"
+//! on = { law = "weibull", shape = 0.8 }
+//! off = { law = "lognormal", mean_s = 2.0, cv = 1.5 }
+//! ```
+//!
+//! A replay's `path` is relative to the link file. The manifest records the
+//! file as given, the spec and a digest of the file and of the log, so a
+//! changed file is refused when a row is flown again.
+
+use std::path::Path;
+
+use commlink::{AnyLink, LinkModel, LinkSpec, LogFormat, MeasuredLink};
+use mission_sim::{SimError, SimSettings, Station};
+use serde_json::json;
+
+use crate::sim_runner::fnv1a_hex;
+
+/// The link of a [`crate::SimRunnerFactory`] (see the module docs).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct LinkChoice {
+    /// The link.
+    pub spec: LinkSpec,
+    /// The link file it was read from, as given; `None`: the default.
+    pub file: Option<String>,
+    /// A digest (64-bit FNV-1a, hex) of the link file's bytes and of a
+    /// replayed log's.
+    pub digest: Option<String>,
+    /// The record of a replayed log.
+    pub measured: Option<MeasuredLink>,
+}
+
+impl LinkChoice {
+    /// The link of the link file `path`.
+    ///
+    /// # Errors
+    /// A message naming the file (and, for a log, the line and field): a
+    /// file that cannot be read, bad TOML, an unknown family or law, a
+    /// parameter out of range.
+    pub fn from_file(path: &str) -> Result<Self, String> {
+        let bytes = std::fs::read(path).map_err(|e| format!("cannot read {path}: {e}"))?;
+        let text = String::from_utf8_lossy(&bytes);
+        let spec: LinkSpec = toml::from_str(&text).map_err(|e| format!("{path}: {e}"))?;
+        spec.validate().map_err(|e| format!("{path}: {e}"))?;
+        let mut digested = bytes.clone();
+        let measured = match &spec {
+            LinkSpec::Replay {
+                format,
+                path: log,
+                timeout_s,
+                window,
+                wrap,
+                ..
+            } => {
+                let dir = Path::new(path).parent().unwrap_or_else(|| Path::new(""));
+                let log_path = dir.join(log);
+                let name = log_path.display().to_string();
+                let log_bytes =
+                    std::fs::read(&log_path).map_err(|e| format!("cannot read {name}: {e}"))?;
+                let link = match format {
+                    LogFormat::Switches => MeasuredLink::from_switch_csv(&name, &log_bytes),
+                    LogFormat::Packets => {
+                        MeasuredLink::from_packet_csv(&name, &log_bytes, timeout_s.unwrap_or(0.0))
+                    }
+                    LogFormat::Tlog => {
+                        return Err(format!(
+                            "{name}: MAVLink telemetry logs (`format = \"tlog\"`) cannot be replayed yet; convert it to a packet log (docs/links.md)"
+                        ));
+                    }
+                }
+                .map_err(|e| e.to_string())?;
+                digested.extend_from_slice(&log_bytes);
+                Some(link.with_window(*window).wrapping(*wrap))
+            }
+            _ => None,
+        };
+        Ok(Self {
+            spec,
+            file: Some(path.to_string()),
+            digest: Some(fnv1a_hex(&digested)),
+            measured,
+        })
+    }
+
+    /// Whether this is the paper's link, as every sweep flew it before
+    /// links were data (its manifests record no `link`).
+    #[must_use]
+    pub fn is_paper_default(&self) -> bool {
+        self.file.is_none() && self.spec.is_paper_default()
+    }
+
+    /// Checks the link against the simulator's settings.
+    ///
+    /// # Errors
+    /// A message: a Gilbert-Elliott link needs the sampled station (its
+    /// losses are per frame).
+    pub fn check(&self, settings: &SimSettings) -> Result<(), String> {
+        if matches!(self.spec, LinkSpec::GilbertElliott { .. })
+            && settings.station == Station::Continuous
+        {
+            return Err(
+                "a gilbert-elliott link loses frames: it needs --station sampled".to_string(),
+            );
+        }
+        Ok(())
+    }
+
+    /// The link of one sample at availability `p_a` under `settings`.
+    ///
+    /// # Errors
+    /// [`SimError`] naming the link parameter or `p_a` out of range.
+    pub fn model(&self, p_a: f64, settings: &SimSettings) -> Result<AnyLink, SimError> {
+        let frame_rate_hz = match settings.station {
+            Station::Sampled(st) => st.frame_rate_hz,
+            Station::Continuous => 50.0,
+        };
+        Ok(self.spec.model(
+            p_a,
+            settings.link_family,
+            frame_rate_hz,
+            self.measured.as_ref(),
+        )?)
+    }
+
+    /// The manifest's record of the link: the file as given, its digest,
+    /// the spec, and a measured record's availability, length and
+    /// outages.
+    #[must_use]
+    pub fn describe(&self) -> serde_json::Value {
+        let mut d = json!({
+            "file": self.file,
+            "digest": self.digest,
+            "spec": self.spec,
+        });
+        if let (Some(m), Some(map)) = (&self.measured, d.as_object_mut()) {
+            map.insert(
+                "measured".into(),
+                json!({
+                    "availability": m.availability().get(),
+                    "duration_s": m.duration_s(),
+                    "outages": m.outages_s().len(),
+                }),
+            );
+        }
+        d
+    }
+}

@@ -1,0 +1,251 @@
+//! The user's own link through the sweep (issue 24): a link file given as
+//! the `link` option is flown by every sample, recorded in the manifest and
+//! read back by the replay; a replayed switch log is flown exactly; a
+//! semi-Markov link has the stated availability; the rare-event estimator
+//! refuses what it cannot tilt.
+
+use std::path::{Path, PathBuf};
+
+use mission_sim::Mission;
+use mission_sweep::options::{OptionValue, SimOptions};
+use mission_sweep::rare::{RareEventError, RareEventSettings, estimate_failure_probability};
+use mission_sweep::{
+    Design, GridDesign, Manifest, NoProgress, Progress, RunnerFactory, SampleSpec,
+    SimRunnerFactory, SweepSettings, read_sweep, run_sweep,
+};
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = crate::common::scratch("rpas-links-", name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn text(s: &str) -> OptionValue {
+    OptionValue::Text(s.into())
+}
+
+/// The factory of preset `mission` with `options` and the link file
+/// `link` (written into `dir`).
+fn factory(
+    dir: &Path,
+    mission: &str,
+    link: &str,
+    options: &[(&str, OptionValue)],
+) -> SimRunnerFactory {
+    let file = dir.join("link.toml");
+    std::fs::write(&file, link).unwrap();
+    let mut o = SimOptions::default();
+    o.set("link", text(file.to_str().unwrap())).unwrap();
+    for (name, value) in options {
+        o.set(name, value.clone()).unwrap();
+    }
+    o.factory(Mission::load(mission).unwrap()).unwrap()
+}
+
+#[test]
+fn a_replayed_switch_log_is_flown_switch_for_switch() {
+    let dir = scratch("replay");
+    std::fs::write(
+        dir.join("field.csv"),
+        "t_s,state\n0,on\n5,off\n5.4,on\n20,off\n20.3,on\n400,end\n",
+    )
+    .unwrap();
+    let f = factory(
+        &dir,
+        "paper-s2",
+        "family = \"replay\"\nformat = \"switches\"\npath = \"field.csv\"\n",
+        &[],
+    );
+    let mut runner = f.build_runner().unwrap();
+    for index in 0..3 {
+        let sample = SampleSpec {
+            index,
+            p_a: 0.5,
+            eps_s: 0.0,
+            master_seed: 9,
+        };
+        runner.fly_summary(&sample).unwrap();
+        let trace = runner.simulator().last_trace();
+        assert!(trace.initial_on());
+        assert_eq!(trace.switches_s(), &[5.0, 5.4, 20.0, 20.3]);
+    }
+    let d = f.describe();
+    assert_eq!(d["link"]["spec"]["family"], "replay");
+    assert_eq!(d["link"]["measured"]["outages"], 2);
+    assert_eq!(d["link"]["measured"]["duration_s"], 400.0);
+}
+
+#[test]
+fn a_semi_markov_link_is_on_the_stated_fraction_of_the_time() {
+    let dir = scratch("semi");
+    // On board, every flight is the same, so each row's on-fraction is a
+    // draw of the link alone; stationary, so its mean is P_A exactly.
+    let f = factory(
+        &dir,
+        "paper-s2",
+        "family = \"semi-markov\"\nstart = \"stationary\"\n\
+         on = { law = \"weibull\", shape = 0.7 }\n\
+         off = { law = \"lognormal\", mean_s = 0.4, cv = 1.2 }\n",
+        &[("autonomy", text("onboard"))],
+    );
+    let settings = SweepSettings {
+        design: Design::Grid(GridDesign {
+            pa_values: vec![0.9],
+            eps_values_s: vec![0.0],
+            replicates: 240,
+        }),
+        samples: 240,
+        master_seed: 31,
+        chunk_size: 60,
+        threads: 2,
+        ..SweepSettings::default()
+    };
+    let out = dir.join("sweep");
+    run_sweep(&out, &settings, &f, "paper-s2", false, &NoProgress).unwrap();
+    let rows = read_sweep(&out).unwrap().1;
+    let on: Vec<f64> = rows
+        .iter()
+        .map(|r| 1.0 - r.result.link_off_fraction)
+        .collect();
+    let n = on.len() as f64;
+    let mean = on.iter().sum::<f64>() / n;
+    let sd = (on.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    let se = sd / n.sqrt();
+    assert!(sd > 0.0, "the link must vary");
+    eprintln!("semi-Markov on-fraction {mean:.4} +- {se:.4} (stated 0.9, {n} flights)");
+    assert!(
+        (mean - 0.9).abs() < 4.0 * se,
+        "on-fraction {mean} +- {se}, stated 0.9"
+    );
+    // The manifest records the link, and the replay reads it back.
+    let manifest = Manifest::read(&out).unwrap();
+    assert_eq!(
+        manifest.fingerprint.runner["link"]["spec"]["family"],
+        "semi-markov"
+    );
+    let rebuilt = SimRunnerFactory::from_manifest(&manifest).unwrap();
+    assert_eq!(rebuilt.link, f.link);
+    // A changed link file is refused.
+    let file = dir.join("link.toml");
+    let changed = std::fs::read_to_string(&file)
+        .unwrap()
+        .replace("0.7", "0.8");
+    std::fs::write(&file, changed).unwrap();
+    let e = SimRunnerFactory::from_manifest(&manifest).unwrap_err();
+    assert!(e.to_string().contains("runner.link"), "{e}");
+}
+
+#[test]
+fn bad_link_files_and_untiltable_links_are_refused_by_name() {
+    let dir = scratch("bad");
+    let err = |link: &str| {
+        let file = dir.join("bad.toml");
+        std::fs::write(&file, link).unwrap();
+        let mut o = SimOptions::default();
+        o.set("link", text(file.to_str().unwrap())).unwrap();
+        o.factory(Mission::paper_s2()).unwrap_err().to_string()
+    };
+    assert!(err("family = \"satellite\"\n").contains("unknown variant `satellite`"));
+    assert!(
+        err("family = \"semi-markov\"\non = { law = \"exponential\", mean_s = 2.0 }\noff = { law = \"exponential\", mean_s = 1.0 }\n")
+            .contains("`on.mean_s`")
+    );
+    assert!(
+        err("family = \"replay\"\nformat = \"switches\"\npath = \"nope.csv\"\n")
+            .contains("cannot read")
+    );
+    std::fs::write(dir.join("short.csv"), "t_s,state\n0,on\n3,off\n2,on\n").unwrap();
+    assert!(
+        err("family = \"replay\"\nformat = \"switches\"\npath = \"short.csv\"\n")
+            .contains("line 4: `t_s` must increase")
+    );
+    assert!(
+        err("family = \"gilbert-elliott\"\nloss_good = 0.0\nloss_bad = 1.0\n")
+            .contains("--station sampled")
+    );
+    let mut o = SimOptions::default();
+    o.set("link", text("/nonexistent/link.toml")).unwrap();
+    assert!(
+        o.factory(Mission::paper_s2())
+            .unwrap_err()
+            .to_string()
+            .starts_with("link: cannot read /nonexistent/link.toml")
+    );
+
+    // A log shorter than the flight: refused when flown, unless it wraps.
+    std::fs::write(
+        dir.join("brief.csv"),
+        "t_s,state\n0,on\n3,off\n4,on\n10,end\n",
+    )
+    .unwrap();
+    let f = factory(
+        &dir,
+        "paper-s2",
+        "family = \"replay\"\nformat = \"switches\"\npath = \"brief.csv\"\n",
+        &[],
+    );
+    let sample = SampleSpec {
+        index: 0,
+        p_a: 1.0,
+        eps_s: 0.0,
+        master_seed: 1,
+    };
+    let e = f.build_runner().unwrap().fly_summary(&sample).unwrap_err();
+    assert!(e.to_string().contains("shorter than the flight"), "{e}");
+
+    // The importance sampler tilts only the Markov chain.
+    let f = factory(
+        &dir,
+        "paper-s2",
+        "family = \"semi-markov\"\non = { law = \"exponential\" }\noff = { law = \"exponential\", mean_s = 1.0 }\n",
+        &[],
+    );
+    let progress = |_: &str| -> Box<dyn Progress> { Box::new(NoProgress) };
+    let e = estimate_failure_probability(
+        &dir.join("rare"),
+        &f,
+        "paper-s2",
+        &RareEventSettings::default(),
+        &progress,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            RareEventError::Untiltable {
+                family: "semi-markov"
+            }
+        ),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_example_link_files_load_and_fly() {
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/links");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&examples)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 2, "{files:?}");
+    for file in files {
+        let mut o = SimOptions::default();
+        o.set("link", text(file.to_str().unwrap())).unwrap();
+        let f = o.factory(Mission::paper_s2()).unwrap();
+        assert!(!f.link.is_paper_default());
+        let sample = SampleSpec {
+            index: 1,
+            p_a: 0.99,
+            eps_s: 0.0,
+            master_seed: 3,
+        };
+        let mut runner = f.build_runner().unwrap();
+        runner.fly_summary(&sample).unwrap();
+        assert!(
+            runner.simulator().last_trace().horizon_s() > 37.0,
+            "{file:?}"
+        );
+    }
+}
