@@ -17,6 +17,7 @@
 use std::path::Path;
 
 use commlink::{AnyLink, LinkModel, LinkSpec, LogFormat, MeasuredLink};
+use commlink_tlog::{TlogSettings, read_tlog};
 use mission_sim::{SimError, SimSettings, Station};
 use serde_json::json;
 
@@ -56,7 +57,8 @@ impl LinkChoice {
                 timeout_s,
                 window,
                 wrap,
-                ..
+                system_id,
+                component_id,
             } => {
                 let dir = Path::new(path).parent().unwrap_or_else(|| Path::new(""));
                 let log_path = dir.join(log);
@@ -69,9 +71,12 @@ impl LinkChoice {
                         MeasuredLink::from_packet_csv(&name, &log_bytes, timeout_s.unwrap_or(0.0))
                     }
                     LogFormat::Tlog => {
-                        return Err(format!(
-                            "{name}: MAVLink telemetry logs (`format = \"tlog\"`) cannot be replayed yet; convert it to a packet log (docs/links.md)"
-                        ));
+                        let settings = TlogSettings {
+                            timeout_s: timeout_s.unwrap_or(0.0),
+                            system_id: *system_id,
+                            component_id: *component_id,
+                        };
+                        read_tlog(&name, &log_bytes, settings).map(|(link, _)| link)
                     }
                 }
                 .map_err(|e| e.to_string())?;
