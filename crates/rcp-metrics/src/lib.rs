@@ -31,6 +31,9 @@
 //!   answers the other inverse;
 //! - [`transaction_time`] and [`BitratePreset`] (VHF ACARS, AeroMACS, VDL
 //!   Mode 2, each with its source);
+//! - [`MeasuredMetrics`]: the empirical availability, continuity,
+//!   communicability and outage statistics of a measured or sampled link
+//!   record (any link, not only the Markov chain);
 //! - [`RcpSpec`] (ICAO RCP 240/D built in, user-defined ones as data) and
 //!   [`RcpSpec::check`], which returns a [`ComplianceReport`];
 //! - [`Compact`], how every error message of the workspace writes a float
@@ -66,6 +69,7 @@
 mod display;
 mod error;
 mod link;
+mod measured;
 mod names;
 pub mod spec;
 mod transaction;
@@ -74,6 +78,7 @@ mod units;
 pub use display::Compact;
 pub use error::{RcpError, Result};
 pub use link::{LatencyLimit, LinkFamily, LinkRates, communicability_normalized};
+pub use measured::MeasuredMetrics;
 pub use names::Named;
 pub use spec::{Bound, ComplianceReport, Criterion, LinkPerformance, RcpSpec, Status};
 pub use transaction::{

@@ -32,6 +32,7 @@ mod design_cmd;
 mod envelope_cmd;
 mod fly_cmd;
 mod fly_output;
+mod link_cmd;
 mod margins_cmd;
 mod margins_plot;
 mod merge_cmd;
@@ -58,6 +59,10 @@ enum Command {
     /// Closed-form RCP metrics of a two-state Markov link: availability,
     /// continuity, communicability, transaction time and RCP compliance.
     Rcp(rcp_cmd::RcpArgs),
+    /// RCP metrics of any link (a link file: docs/links.md): availability,
+    /// continuity, communicability and outage statistics of its record or
+    /// of a long sampled trace.
+    Link(link_cmd::LinkArgs),
     /// Fly one mission with the C2 link in the loop and print the outcome.
     Fly(fly_cmd::FlyArgs),
     /// List the built-in mission presets.
@@ -97,6 +102,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Rcp(args) => rcp_cmd::run(&args),
+        Command::Link(args) => link_cmd::run(&args),
         Command::Fly(args) => fly_cmd::run(&args),
         Command::Missions(args) => missions_cmd::run(&args),
         Command::Trim(args) => design_cmd::run_trim(&args),

@@ -171,3 +171,48 @@ fn bad_flags_exit_2_and_name_the_flag_and_range() {
         "--bogus",
     );
 }
+
+/// `rpas link`: the empirical RCP metrics of a Markov link file agree with
+/// the closed forms; a replayed MAVLink log gives its record's outages.
+#[test]
+fn rpas_link_measures_a_link_file_against_the_closed_forms() {
+    let dir = crate::common::scratch("rpas-link-", "markov");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("markov.toml");
+    std::fs::write(&file, "family = \"markov\"\n").unwrap();
+    let f = file.to_str().unwrap();
+    let v = json(&[
+        "link",
+        f,
+        "--availability",
+        "0.99",
+        "--transaction-time-s",
+        "1",
+        "--json",
+    ]);
+    // P_A over 1e5 s: sd about sqrt(2 P_A (1 - P_A) / (nu D)) = 4.4e-4.
+    let p_a = v["availability"].as_f64().unwrap();
+    assert!((p_a - 0.99).abs() < 2.2e-3, "{v}");
+    // P_C(1 s) = e^{-lambda_off} = e^{-0.01}, about 1,000 on periods.
+    let link = LinkRates::paper(0.99).unwrap();
+    let closed = link.continuity(Seconds::new(1.0).unwrap()).get();
+    assert!(
+        (v["continuity"].as_f64().unwrap() - closed).abs() < 3e-3,
+        "{v} vs {closed}"
+    );
+    assert!(v["outages"].as_u64().unwrap() > 800, "{v}");
+
+    let tlog = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/links/c2-link.toml"
+    );
+    let v = json(&["link", tlog, "--json"]);
+    assert_eq!(v["family"], "replay");
+    assert_eq!(v["outages"], 2);
+    assert!(
+        (v["max_outage_s"].as_f64().unwrap() - 2.6).abs() < 1e-6,
+        "{v}"
+    );
+    assert_bad(&["link", f, "--availability", "1.5"], "--availability");
+    assert_bad(&["link", "/nonexistent.toml"], "cannot read");
+}
