@@ -155,6 +155,7 @@ mod tests {
                 ("fly_after_completion_s", OptionValue::Number(2.0)),
                 ("max_steps", OptionValue::Integer(9)),
                 ("min_altitude_rate_hz", OptionValue::Number(5.0)),
+                ("link_start", text("off")),
             ],
             vec![
                 ("rtol", OptionValue::Number(1e-6)),

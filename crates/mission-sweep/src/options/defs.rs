@@ -6,7 +6,7 @@
 //! [`OPTIONS`]; what an option does is written once, where it is used
 //! ([`SimOptions::settings_over`](super::SimOptions)).
 
-use commlink::OvertakingRule;
+use commlink::{OvertakingRule, StartState};
 use mission_sim::{ArrivalRule, Autonomy, LostLinkPolicy};
 use rcp_metrics::Named;
 
@@ -247,6 +247,12 @@ pub static OPTIONS: &[OptionDef] = &[
         manifest: "link/file",
         conflicts: &[],
     },
+    name::<StartState>(
+        "link_start",
+        "The link's state at t = 0: on (the paper's; default), off, or stationary (drawn from \
+         the link's stationary law); overrides a link file's `start`.",
+        "link/spec/start",
+    ),
     number(
         "min_altitude_rate_hz",
         "HZ",

@@ -31,7 +31,7 @@
 
 use std::collections::BTreeMap;
 
-use commlink::OvertakingRule;
+use commlink::{LinkSpec, OvertakingRule, StartState};
 use mission_sim::{Mission, SimSettings};
 use rcp_metrics::Named;
 
@@ -268,6 +268,17 @@ impl SimOptions {
         if let Some(path) = self.path("link") {
             f.link = LinkChoice::from_file(path)
                 .map_err(|reason| OptionError::new("link", Problem::Invalid { reason }))?;
+        }
+        if let Some(start) = self.choice::<StartState>("link_start") {
+            match &mut f.link.spec {
+                LinkSpec::Markov { start: s }
+                | LinkSpec::SemiMarkov { start: s, .. }
+                | LinkSpec::GilbertElliott { start: s, .. } => *s = start,
+                LinkSpec::Replay { .. } => {
+                    let reason = "a replayed log starts as it was recorded".to_string();
+                    return Err(OptionError::new("link_start", Problem::Invalid { reason }));
+                }
+            }
         }
         f.link
             .check(&f.settings)

@@ -249,3 +249,46 @@ fn the_example_link_files_load_and_fly() {
         );
     }
 }
+
+#[test]
+fn link_start_sets_the_start_state_and_is_read_back_from_the_manifest() {
+    let dir = scratch("start");
+    let mut o = SimOptions::default();
+    o.set("link_start", text("stationary")).unwrap();
+    let f = o.factory(Mission::paper_s2()).unwrap();
+    assert_eq!(
+        f.link.spec,
+        commlink::LinkSpec::Markov {
+            start: commlink::StartState::Stationary
+        }
+    );
+    let settings = SweepSettings {
+        samples: 2,
+        master_seed: 4,
+        chunk_size: 2,
+        threads: 1,
+        ..SweepSettings::default()
+    };
+    run_sweep(&dir, &settings, &f, "paper-s2", false, &NoProgress).unwrap();
+    let manifest = Manifest::read(&dir).unwrap();
+    assert_eq!(
+        manifest.fingerprint.runner["link"]["spec"]["start"],
+        "stationary"
+    );
+    let rebuilt = SimRunnerFactory::from_manifest(&manifest).unwrap();
+    assert_eq!(rebuilt.link, f.link);
+    // A replayed log starts as recorded.
+    std::fs::write(dir.join("log.csv"), "t_s,state\n0,on\n200,end\n").unwrap();
+    std::fs::write(
+        dir.join("replay.toml"),
+        "family = \"replay\"\nformat = \"switches\"\npath = \"log.csv\"\n",
+    )
+    .unwrap();
+    o.set("link", text(dir.join("replay.toml").to_str().unwrap()))
+        .unwrap();
+    let e = o.factory(Mission::paper_s2()).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "link_start: a replayed log starts as it was recorded"
+    );
+}
