@@ -292,3 +292,38 @@ fn link_start_sets_the_start_state_and_is_read_back_from_the_manifest() {
         "link_start: a replayed log starts as it was recorded"
     );
 }
+
+#[test]
+fn a_gilbert_elliott_link_loses_frames_of_the_sampled_station() {
+    let dir = scratch("ge");
+    let f = factory(
+        &dir,
+        "paper-s2",
+        "family = \"gilbert-elliott\"\nloss_good = 0.02\nloss_bad = 1.0\n",
+        &[
+            ("station", text("sampled")),
+            ("frame_rate_hz", OptionValue::Number(20.0)),
+        ],
+    );
+    let mut runner = f.build_runner().unwrap();
+    let sample = SampleSpec {
+        index: 0,
+        p_a: 0.9,
+        eps_s: 0.02,
+        master_seed: 8,
+    };
+    runner.fly_summary(&sample).unwrap();
+    let trace = runner.simulator().last_trace();
+    // Frames lost in the good state too: many short outages, each a whole
+    // number of 50 ms frame periods.
+    assert!(
+        trace.switches_s().len() > 20,
+        "{}",
+        trace.switches_s().len()
+    );
+    for s in trace.switches_s() {
+        let k = s * 20.0;
+        assert!((k - k.round()).abs() < 1e-6, "{s}");
+    }
+    assert_eq!(f.describe()["link"]["spec"]["family"], "gilbert-elliott");
+}
