@@ -10,10 +10,14 @@ use mission_sweep::rare::{
     RareEventResult, RareEventSettings, ScanSettings, VulnerabilityScan,
     estimate_failure_probability,
 };
-use mission_sweep::{Progress, SimRunnerFactory};
+use mission_sweep::{Progress, Shard, SimRunnerFactory};
 use serde_json::json;
 
 use crate::output::{errln, outln};
+
+fn shard_flag(text: &str) -> std::result::Result<Shard, String> {
+    Shard::parse(text).map_err(|e| e.to_string())
+}
 use crate::sim_args::SimArgs;
 use crate::sweep_cmd::Bar;
 
@@ -70,6 +74,12 @@ pub(crate) struct RareArgs {
     /// Worker threads (0: one per core). Results do not depend on it.
     #[arg(long, default_value_t = 0)]
     pub(crate) threads: usize,
+    /// Fly only shard K of M (1-based) of each final stage (the pilots are
+    /// flown whole by every shard: one tilt). Merge the shards' `final/`
+    /// directories with `rpas merge` into one `--out`'s cell and run again
+    /// without --shard for the whole estimate (docs/rare-events.md).
+    #[arg(long, value_name = "K/M", value_parser = shard_flag)]
+    pub(crate) shard: Option<Shard>,
     /// Output directory: one folder per cell (`pa-P_eps-E/`, with its
     /// stages' sweeps, `estimate.json` and `weights.parquet`) and the scan
     /// per latency (`scan-eps-E.json`, `vulnerability-eps-E.png/.svg`).
@@ -137,6 +147,7 @@ pub(crate) fn run(args: &RareArgs) -> Result<()> {
                 chunk_size: args.chunk_size,
                 threads: args.threads,
                 tilt,
+                shard: args.shard.unwrap_or_default(),
             };
             s.validate().map_err(|e| anyhow::anyhow!("--{e}"))?;
             settings.push(s);

@@ -15,14 +15,17 @@ use super::weights::{WeightedRow, write_weights};
 use super::{ImportanceLink, RareEventError};
 use crate::manifest::write_atomic;
 use crate::{
-    Design, GridDesign, Progress, SimRunnerFactory, SweepError, SweepSettings, read_sweep,
-    run_sweep,
+    Design, GridDesign, Progress, Shard, SimRunnerFactory, SweepError, SweepSettings, read_sweep,
+    read_sweep_partial, run_sweep,
 };
 
 /// The file of an estimate's result (JSON).
 pub const ESTIMATE_FILE: &str = "estimate.json";
 /// The file of the final stage's rows with their weights (Parquet).
 pub const WEIGHTS_FILE: &str = "weights.parquet";
+
+/// The final stage's sweep directory inside an estimate's directory.
+pub const FINAL_STAGE: &str = "final";
 
 /// The settings of an estimate at one `(P_A, eps)` cell.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -59,6 +62,14 @@ pub struct RareEventSettings {
     /// A given tilt `lambda~` for the final stage: no pilot levels are
     /// flown. By default `None`: the cross-entropy method chooses it.
     pub tilt: Option<LinkRates>,
+    /// The share of the final stage this process flies (the pilots, which
+    /// choose the tilt, are flown whole by every shard: the same tilt
+    /// everywhere). A shard's estimate is that of its own flights; merge
+    /// the shards' `final/` directories (`rpas merge`) into one estimate
+    /// directory's `final/` and run the estimate there again, unsharded, to
+    /// get the whole one, bit for bit the unsharded run's. By default the
+    /// whole stage.
+    pub shard: Shard,
 }
 
 impl Default for RareEventSettings {
@@ -76,6 +87,7 @@ impl Default for RareEventSettings {
             chunk_size: 1024,
             threads: 0,
             tilt: None,
+            shard: Shard::default(),
         }
     }
 }
@@ -127,6 +139,8 @@ pub struct RareEventResult {
     pub ce_history: Vec<CeLevel>,
     /// Flights of all pilot levels.
     pub pilot_flights: u64,
+    /// The share of the final stage flown (`1/1`: all of it).
+    pub shard: String,
     /// The final stage's sweep ID.
     pub final_sweep_id: String,
     /// The estimate and its diagnostics.
@@ -197,7 +211,13 @@ impl Stage<'_> {
         (samples, seed): (u64, u64),
     ) -> Result<(Vec<WeightedRow>, String), RareEventError> {
         let s = self.settings;
+        let shard = if name == FINAL_STAGE {
+            s.shard
+        } else {
+            Shard::default()
+        };
         let sweep = SweepSettings {
+            shard,
             design: Design::Grid(GridDesign {
                 pa_values: vec![s.p_a],
                 eps_values_s: vec![s.eps_s],
@@ -207,7 +227,6 @@ impl Stage<'_> {
             master_seed: seed,
             chunk_size: s.chunk_size,
             threads: s.threads,
-            ..SweepSettings::default()
         };
         let factory = SimRunnerFactory {
             importance: Some(link),
@@ -223,7 +242,12 @@ impl Stage<'_> {
             true,
             progress.as_ref(),
         )?;
-        let (_, rows) = read_sweep(&dir)?;
+        // A shard holds its own chunks (all of them: run_sweep returned).
+        let rows = if shard.count > 1 {
+            read_sweep_partial(&dir)?.1
+        } else {
+            read_sweep(&dir)?.1
+        };
         let mut runner = factory.build_runner()?;
         let mut weighted = Vec::with_capacity(rows.len());
         for row in rows {
@@ -401,7 +425,7 @@ pub fn estimate_failure_probability(
         defensive_alpha: settings.defensive_alpha,
     };
     let seed = stage_seed(settings.master_seed, 0);
-    let (rows, final_sweep_id) = stage.fly(dir, "final", link, (settings.samples, seed))?;
+    let (rows, final_sweep_id) = stage.fly(dir, FINAL_STAGE, link, (settings.samples, seed))?;
     write_weights(&dir.join(super::WEIGHTS_FILE), &rows)?;
     let estimate =
         ProbabilityEstimate::from_outcomes(&outcomes(&rows), no_outage, settings.defensive_alpha);
@@ -418,6 +442,7 @@ pub fn estimate_failure_probability(
         master_seed: settings.master_seed,
         ce_history,
         pilot_flights,
+        shard: settings.shard.to_string(),
         final_sweep_id,
         estimate,
     };

@@ -51,7 +51,7 @@ mod stats;
 mod weights;
 
 pub use estimator::{
-    CeLevel, ESTIMATE_FILE, RareEventResult, RareEventSettings, WEIGHTS_FILE,
+    CeLevel, ESTIMATE_FILE, FINAL_STAGE, RareEventResult, RareEventSettings, WEIGHTS_FILE,
     estimate_failure_probability, stage_seed,
 };
 pub use link::{ImportanceLink, TraceWeight};

@@ -10,10 +10,12 @@ use std::path::PathBuf;
 use commlink::LinkTrace;
 use mission_sim::{Mission, Outcome, SampledStation, Station};
 use mission_sweep::rare::{
-    RareEventError, RareEventSettings, ScanSettings, VulnerabilityScan,
+    FINAL_STAGE, RareEventError, RareEventSettings, ScanSettings, VulnerabilityScan,
     estimate_failure_probability,
 };
-use mission_sweep::{Manifest, NoProgress, Progress, SimRunnerFactory, read_sweep};
+use mission_sweep::{
+    Manifest, NoProgress, Progress, Shard, SimRunnerFactory, merge_shards, read_sweep,
+};
 
 fn scratch(name: &str) -> PathBuf {
     crate::common::scratch("rpas-raretest-", name)
@@ -201,4 +203,43 @@ fn bad_settings_are_refused_naming_their_field() {
     .to_string();
     assert!(e.contains("scan_points"), "{e}");
     assert!(!dir.exists(), "nothing is written for refused settings");
+}
+
+#[test]
+fn shards_of_the_final_stage_merge_into_the_unsharded_estimate() {
+    let factory = SimRunnerFactory::new(Mission::paper_s2());
+    let whole_dir = scratch("whole");
+    let whole =
+        estimate_failure_probability(&whole_dir, &factory, "paper-s2", &small(2), &quiet).unwrap();
+    let shards: Vec<PathBuf> = (0..2).map(|k| scratch(&format!("shard-{k}"))).collect();
+    for (k, dir) in shards.iter().enumerate() {
+        let settings = RareEventSettings {
+            shard: Shard {
+                index: u32::try_from(k).unwrap(),
+                count: 2,
+            },
+            ..small(1)
+        };
+        let part =
+            estimate_failure_probability(dir, &factory, "paper-s2", &settings, &quiet).unwrap();
+        assert_eq!(part.shard, format!("{}/2", k + 1));
+        assert_eq!(
+            part.tilt_lambda_on_per_s.to_bits(),
+            whole.tilt_lambda_on_per_s.to_bits(),
+            "one tilt everywhere"
+        );
+        assert!(part.estimate.flights < whole.estimate.flights);
+    }
+    let merged = scratch("merged");
+    let finals: Vec<PathBuf> = shards.iter().map(|d| d.join(FINAL_STAGE)).collect();
+    merge_shards(&finals, &merged.join(FINAL_STAGE)).unwrap();
+    let again =
+        estimate_failure_probability(&merged, &factory, "paper-s2", &small(2), &quiet).unwrap();
+    assert_eq!(
+        again, whole,
+        "the merged shards give the unsharded estimate"
+    );
+    for d in shards.into_iter().chain([whole_dir, merged]) {
+        std::fs::remove_dir_all(d).unwrap();
+    }
 }
