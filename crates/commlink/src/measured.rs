@@ -43,7 +43,7 @@ use std::sync::Arc;
 use rand::RngExt;
 use rcp_metrics::Probability;
 
-use crate::error::{LinkError, Result, saturating_probability, seconds};
+use crate::error::{LinkError, Result, positive, saturating_probability, seconds};
 use crate::model::LinkModel;
 use crate::seed::SampleRng;
 use crate::trace::LinkTrace;
@@ -442,15 +442,7 @@ impl MeasuredLink {
 }
 
 fn positive_timeout(timeout_s: f64) -> Result<f64> {
-    if timeout_s.is_finite() && timeout_s > 0.0 {
-        Ok(timeout_s)
-    } else {
-        Err(LinkError::OutOfRange {
-            field: "timeout_s",
-            value: timeout_s,
-            allowed: "finite and > 0 s",
-        })
-    }
+    positive("timeout_s", timeout_s, "finite and > 0 s")
 }
 
 /// The statistics of `latencies` (sorted here).

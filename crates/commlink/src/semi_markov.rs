@@ -165,17 +165,6 @@ impl DwellLaw {
         }
     }
 
-    /// The law's name: `exponential`, `weibull`, `lognormal`, `empirical`.
-    #[must_use]
-    pub const fn name(&self) -> &'static str {
-        match self.0 {
-            Law::Exponential { .. } => "exponential",
-            Law::Weibull { .. } => "weibull",
-            Law::LogNormal { .. } => "lognormal",
-            Law::Empirical { .. } => "empirical",
-        }
-    }
-
     /// The mean dwell time `E[T]` (s).
     #[must_use]
     pub fn mean_s(&self) -> f64 {

@@ -171,16 +171,15 @@ impl DwellSpec {
         };
         match self {
             Self::Exponential { .. } => DwellLaw::exponential(1.0 / need()?),
-            Self::Weibull { shape, .. } => DwellLaw::weibull(*shape, 1.0)?
-                .scaled(need()? / DwellLaw::weibull(*shape, 1.0)?.mean_s()),
+            Self::Weibull { shape, .. } => {
+                let unit = DwellLaw::weibull(*shape, 1.0)?;
+                unit.scaled(need()? / unit.mean_s())
+            }
             Self::Lognormal { cv, .. } => DwellLaw::log_normal_from_mean(need()?, *cv),
             Self::Empirical { durations_s } => {
                 let law = DwellLaw::empirical(durations_s)?;
                 match mean_s {
-                    Some(m) => {
-                        let factor = m / law.mean_s();
-                        law.scaled(factor)
-                    }
+                    Some(m) => law.scaled(m / law.mean_s()),
                     None => Ok(law),
                 }
             }

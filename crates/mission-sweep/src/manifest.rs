@@ -38,12 +38,7 @@ impl SweepFingerprint {
     #[must_use]
     pub fn sweep_id(&self) -> String {
         let text = serde_json::to_string(self).unwrap_or_default();
-        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-        for b in text.bytes() {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0100_0000_01b3);
-        }
-        format!("{h:016x}")
+        crate::sim_runner::fnv1a_hex(text.as_bytes())
     }
 
     /// The number of chunks of the whole sweep.

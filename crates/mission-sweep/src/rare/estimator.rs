@@ -195,6 +195,37 @@ impl RareEventSettings {
 
 /// A stage's sweep: `samples` flights at the cell, seeded `seed`, over
 /// `link`; its rows with their weights.
+/// What every pilot level shares: the nominal rates, the horizon of the
+/// cross-entropy update, the forcing horizon and the no-outage term.
+struct Pilots {
+    nominal: LinkRates,
+    horizon_s: f64,
+    forcing_horizon_s: Option<f64>,
+    no_outage: Option<NoOutageTerm>,
+}
+
+/// Refuses what the estimator cannot do: bad settings, a link it cannot
+/// tilt, forcing with a sampled station.
+fn check_estimable(
+    factory: &SimRunnerFactory,
+    settings: &RareEventSettings,
+) -> Result<(), RareEventError> {
+    settings.validate()?;
+    if !factory.link.is_paper_default() {
+        return Err(RareEventError::Untiltable {
+            family: factory.link.spec.family(),
+        });
+    }
+    if settings.forcing && matches!(factory.settings.station, Station::Sampled(_)) {
+        return Err(RareEventError::Setting {
+            field: "forcing",
+            value: 1.0,
+            allowed: "off for a sampled station (its no-outage flight is random): pass --no-forcing",
+        });
+    }
+    Ok(())
+}
+
 struct Stage<'a> {
     factory: &'a SimRunnerFactory,
     mission: &'a str,
@@ -258,6 +289,76 @@ impl Stage<'_> {
         }
         Ok((weighted, outcome.sweep_id))
     }
+
+    /// The cross-entropy pilot levels from `tilt` (none when the settings
+    /// give the tilt): the final stage's tilt, the levels' history and
+    /// their flights.
+    fn pilots(
+        &self,
+        dir: &Path,
+        pilots: &Pilots,
+        mut tilt: LinkRates,
+    ) -> Result<(LinkRates, Vec<CeLevel>, u64), RareEventError> {
+        let settings = self.settings;
+        let mut ce_history = Vec::new();
+        let mut pilot_flights = 0;
+        let levels = if settings.tilt.is_some() {
+            0
+        } else {
+            settings.ce_levels
+        };
+        for level in 0..levels {
+            let link = ImportanceLink {
+                tilt,
+                forcing_horizon_s: pilots.forcing_horizon_s,
+                defensive_alpha: 0.0,
+            };
+            let seed = stage_seed(settings.master_seed, u64::from(level) + 1);
+            let (rows, _) = self.fly(
+                dir,
+                &format!("pilot-{level}"),
+                link,
+                (settings.pilot_samples, seed),
+            )?;
+            pilot_flights += rows.len() as u64;
+            let estimate =
+                ProbabilityEstimate::from_outcomes(&outcomes(&rows), pilots.no_outage, 0.0);
+            let update = if estimate.failures_observed >= settings.min_pilot_failures {
+                cross_entropy_update(&rows, pilots.nominal, pilots.horizon_s)
+            } else {
+                None
+            };
+            ce_history.push(CeLevel {
+                level,
+                tilt_lambda_on_per_s: tilt.lambda_on(),
+                tilt_lambda_off_per_s: tilt.lambda_off(),
+                flights: rows.len() as u64,
+                failures: estimate.failures_observed,
+                estimate: estimate.estimate,
+                update: if update.is_some() {
+                    "cross-entropy"
+                } else {
+                    "lengthen"
+                },
+            });
+            let next = match update {
+                Some(next) => next,
+                None => LinkRates::new(
+                    (tilt.lambda_on() / 3.0).max(pilots.nominal.lambda_on() * 1e-3),
+                    tilt.lambda_off(),
+                )?,
+            };
+            let moved = |a: f64, b: f64| (a - b).abs() > 0.1 * b;
+            let converged = update.is_some()
+                && !moved(next.lambda_on(), tilt.lambda_on())
+                && !moved(next.lambda_off(), tilt.lambda_off());
+            tilt = next;
+            if converged {
+                break;
+            }
+        }
+        Ok((tilt, ce_history, pilot_flights))
+    }
 }
 
 fn outcomes(rows: &[WeightedRow]) -> Vec<WeightedOutcome> {
@@ -313,19 +414,7 @@ pub fn estimate_failure_probability(
     settings: &RareEventSettings,
     progress: &(dyn Fn(&str) -> Box<dyn Progress> + Sync),
 ) -> Result<RareEventResult, RareEventError> {
-    settings.validate()?;
-    if !factory.link.is_paper_default() {
-        return Err(RareEventError::Untiltable {
-            family: factory.link.spec.family(),
-        });
-    }
-    if settings.forcing && matches!(factory.settings.station, Station::Sampled(_)) {
-        return Err(RareEventError::Setting {
-            field: "forcing",
-            value: 1.0,
-            allowed: "off for a sampled station (its no-outage flight is random): pass --no-forcing",
-        });
-    }
+    check_estimable(factory, settings)?;
     let nominal = factory
         .settings
         .link_family
@@ -360,65 +449,16 @@ pub fn estimate_failure_probability(
         settings,
         progress,
     };
-    let mut ce_history = Vec::new();
-    let mut pilot_flights = 0;
-    let levels = if settings.tilt.is_some() {
-        0
-    } else {
-        settings.ce_levels
-    };
     if let Some(given) = settings.tilt {
         tilt = given;
     }
-    for level in 0..levels {
-        let link = ImportanceLink {
-            tilt,
-            forcing_horizon_s,
-            defensive_alpha: 0.0,
-        };
-        let seed = stage_seed(settings.master_seed, u64::from(level) + 1);
-        let (rows, _) = stage.fly(
-            dir,
-            &format!("pilot-{level}"),
-            link,
-            (settings.pilot_samples, seed),
-        )?;
-        pilot_flights += rows.len() as u64;
-        let estimate = ProbabilityEstimate::from_outcomes(&outcomes(&rows), no_outage, 0.0);
-        let update = if estimate.failures_observed >= settings.min_pilot_failures {
-            cross_entropy_update(&rows, nominal, horizon_s)
-        } else {
-            None
-        };
-        ce_history.push(CeLevel {
-            level,
-            tilt_lambda_on_per_s: tilt.lambda_on(),
-            tilt_lambda_off_per_s: tilt.lambda_off(),
-            flights: rows.len() as u64,
-            failures: estimate.failures_observed,
-            estimate: estimate.estimate,
-            update: if update.is_some() {
-                "cross-entropy"
-            } else {
-                "lengthen"
-            },
-        });
-        let next = match update {
-            Some(next) => next,
-            None => LinkRates::new(
-                (tilt.lambda_on() / 3.0).max(nominal.lambda_on() * 1e-3),
-                tilt.lambda_off(),
-            )?,
-        };
-        let moved = |a: f64, b: f64| (a - b).abs() > 0.1 * b;
-        let converged = update.is_some()
-            && !moved(next.lambda_on(), tilt.lambda_on())
-            && !moved(next.lambda_off(), tilt.lambda_off());
-        tilt = next;
-        if converged {
-            break;
-        }
-    }
+    let pilots = Pilots {
+        nominal,
+        horizon_s,
+        forcing_horizon_s,
+        no_outage,
+    };
+    let (tilt, ce_history, pilot_flights) = stage.pilots(dir, &pilots, tilt)?;
     let link = ImportanceLink {
         tilt,
         forcing_horizon_s,
