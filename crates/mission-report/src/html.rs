@@ -177,22 +177,38 @@ fn pct(x: f64) -> String {
     format!("{:.2}%", 100.0 * x)
 }
 
-/// The report's `index.html`: headline numbers, how to read the figures,
-/// the maximum tolerable latency of every section, each section's surface
-/// fit, grid cells and figures, the difference maps
-/// the latency section, the failure probabilities at high availability
-/// and the trajectories (figure paths relative to `out`); `total_s` is the
-/// report's time.
+/// What the report's page shows (figure paths relative to its folder).
+#[derive(Debug, Clone, Copy)]
+pub struct IndexPage<'a> {
+    /// One section per autonomy split.
+    pub sections: &'a [Section],
+    /// The difference maps.
+    pub diffs: &'a [Figure],
+    /// The trajectories.
+    pub trajectories: &'a [Figure],
+    /// The latency section, if any.
+    pub latency: Option<&'a LatencySection>,
+    /// The failure probabilities at high availability, if any.
+    pub rare: Option<&'a RareSection>,
+    /// The report's time (s).
+    pub total_s: f64,
+}
+
+/// The report's `index.html` in `out`: headline numbers, how to read the
+/// figures, the maximum tolerable latency of every section, each section's
+/// surface fit, grid cells and figures, the difference maps, the latency
+/// section, the failure probabilities at high availability and the
+/// trajectories.
 #[must_use]
-pub fn index_html(
-    out: &Path,
-    sections: &[Section],
-    diffs: &[Figure],
-    trajectories: &[Figure],
-    latency: Option<&LatencySection>,
-    rare: Option<&RareSection>,
-    total_s: f64,
-) -> String {
+pub fn index_html(out: &Path, page: &IndexPage<'_>) -> String {
+    let &IndexPage {
+        sections,
+        diffs,
+        trajectories,
+        latency,
+        rare,
+        total_s,
+    } = page;
     let mut h = String::new();
     let test_double = sections.iter().any(|s| s.report.test_double);
     let mission = sections

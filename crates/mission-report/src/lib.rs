@@ -55,7 +55,7 @@ use mission_sim::{Outcome, SimError};
 use rcp_metrics::LinkFamily;
 
 pub use figures::{difference_figures, envelope_figures};
-pub use html::{LatencySection, OutcomeRun, RareRow, RareSection, Section, index_html};
+pub use html::{IndexPage, LatencySection, OutcomeRun, RareRow, RareSection, Section, index_html};
 pub use latency::{
     LinearMargins, ScanPoint, example_flights, explain, latency_scan, latency_scan_figure,
     linear_margins, outcome_runs,

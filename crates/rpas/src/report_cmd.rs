@@ -11,9 +11,9 @@ use anyhow::{Context, Result};
 use clap::Args;
 use mission_report::plot::vulnerability_figure;
 use mission_report::{
-    Figure, LatencySection, RareRow, RareSection, Section, difference_figures, example_flights,
-    explain, index_html, latency_scan, latency_scan_figure, linear_margins, outcome_runs,
-    trajectory_figures,
+    Figure, IndexPage, LatencySection, RareRow, RareSection, Section, difference_figures,
+    example_flights, explain, index_html, latency_scan, latency_scan_figure, linear_margins,
+    outcome_runs, trajectory_figures,
 };
 use mission_sim::Autonomy;
 use mission_sweep::rare::{
@@ -304,15 +304,15 @@ pub(crate) fn run(args: &ReportArgs) -> Result<()> {
     };
     let latency = latency_section(args)?;
     let rare = rare_section(args)?;
-    let html = index_html(
-        &args.out,
-        &sections,
-        &diffs,
-        &tracks,
-        latency.as_ref(),
-        rare.as_ref(),
-        started.elapsed().as_secs_f64(),
-    );
+    let page = IndexPage {
+        sections: &sections,
+        diffs: &diffs,
+        trajectories: &tracks,
+        latency: latency.as_ref(),
+        rare: rare.as_ref(),
+        total_s: started.elapsed().as_secs_f64(),
+    };
+    let html = index_html(&args.out, &page);
     let index = args.out.join("index.html");
     std::fs::write(&index, html).with_context(|| format!("write {}", index.display()))?;
     errln!("report written to {}", index.display())?;
