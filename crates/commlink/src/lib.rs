@@ -98,7 +98,7 @@ pub use error::{LinkError, Result};
 pub use gilbert_elliott::{GeParams, GilbertElliott};
 pub use latency::{LatencyModel, LinkLatency, OvertakingRule, TruncatedNormal};
 pub use markov::MarkovLink;
-pub use measured::{LatencyStats, MeasuredLink, Window};
+pub use measured::{LatencyStats, LogSet, MeasuredLink, Window};
 pub use model::{LinkModel, StartState};
 pub use seed::{SampleRng, Substream, sample_rng, substream_rng};
 pub use semi_markov::{DwellLaw, SemiMarkovLink};

@@ -10,7 +10,7 @@
 //! | `markov` | `start` | the chain's availability; the rates come from the link family (cycle rate or mean outage) |
 //! | `semi-markov` | `on`, `off` dwell laws, `start` | the mean on-fraction `E[T_on] / (E[T_on] + E[T_off])`: the outage law `off` is kept as given and the on law is scaled to `E[T_on] = P_A / (1 - P_A) E[T_off]` |
 //! | `gilbert-elliott` | `loss_good`, `loss_bad`, `start` | the good state's share of the underlying chain (rates as `markov`), sampled at the station's frame period |
-//! | `replay` | `format`, `path`, `timeout_s`, `window`, `wrap` | not used: the measured record has its own availability |
+//! | `replay` | `format`, `path` (or `paths`, several logs: one drawn per flight), `timeout_s`, `window`, `wrap` | not used: the measured record has its own availability |
 //!
 //! ```
 //! use commlink::{LinkModel, LinkSpec};
@@ -19,7 +19,7 @@
 //! let spec: LinkSpec = toml_like(r#"{"family": "semi-markov",
 //!     "on": {"law": "weibull", "shape": 0.8},
 //!     "off": {"law": "lognormal", "mean_s": 2.0, "cv": 1.5}}"#);
-//! let link = spec.model(0.99, LinkFamily::paper(), 50.0, None)?;
+//! let link = spec.model(0.99, LinkFamily::paper(), 50.0, &[])?;
 //! assert!((link.availability().get() - 0.99).abs() < 1e-12);
 //! # fn toml_like(s: &str) -> LinkSpec { serde_json::from_str(s).unwrap() }
 //! # Ok::<(), Box<dyn std::error::Error>>(())
@@ -31,7 +31,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{LinkError, Result};
 use crate::gilbert_elliott::{GeParams, GilbertElliott};
 use crate::markov::MarkovLink;
-use crate::measured::{MeasuredLink, Window};
+use crate::measured::{LogSet, MeasuredLink, Window};
 use crate::model::{LinkModel, StartState};
 use crate::seed::SampleRng;
 use crate::semi_markov::{DwellLaw, SemiMarkovLink};
@@ -72,7 +72,12 @@ pub enum LinkSpec {
         /// The log's format.
         format: LogFormat,
         /// The log file (relative paths from the file that names it).
-        path: String,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        path: Option<String>,
+        /// Several log files instead of `path`: each flight flies one,
+        /// drawn uniformly ([`LogSet`]).
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        paths: Vec<String>,
         /// The gap (s) after the last received packet or frame at which the
         /// link counts as lost (`packets` and `tlog` logs), > 0.
         #[serde(default)]
@@ -207,11 +212,24 @@ impl LinkSpec {
         *self == Self::default()
     }
 
+    /// A replay's log files, in order (`path`, or `paths`); empty for the
+    /// other families.
+    #[must_use]
+    pub fn log_paths(&self) -> Vec<&str> {
+        match self {
+            Self::Replay { path, paths, .. } => {
+                path.iter().chain(paths).map(String::as_str).collect()
+            }
+            _ => Vec::new(),
+        }
+    }
+
     /// Checks the parameters that do not depend on `P_A`.
     ///
     /// # Errors
     /// [`LinkError::OutOfRange`] naming the field (`on.mean_s`, which `P_A`
-    /// sets; `off`, a law without its mean; `loss_good`; `timeout_s`).
+    /// sets; `off`, a law without its mean; `loss_good`; `timeout_s`;
+    /// `path`, given with `paths` or neither).
     pub fn validate(&self) -> Result<()> {
         match self {
             Self::Markov { .. } => Ok(()),
@@ -231,6 +249,22 @@ impl LinkSpec {
                 loss_bad,
                 ..
             } => GeParams::new(0.5, 0.5, *loss_good, *loss_bad).map(|_| ()),
+            Self::Replay {
+                path: Some(_),
+                paths,
+                ..
+            } if !paths.is_empty() => Err(LinkError::OutOfRange {
+                field: "path",
+                value: f64::NAN,
+                allowed: "one log `path` or a list `paths`, not both",
+            }),
+            Self::Replay {
+                path: None, paths, ..
+            } if paths.is_empty() => Err(LinkError::OutOfRange {
+                field: "paths",
+                value: 0.0,
+                allowed: "a log `path` or a list `paths` of at least one log",
+            }),
             Self::Replay {
                 format, timeout_s, ..
             } => match (format, timeout_s) {
@@ -252,18 +286,20 @@ impl LinkSpec {
 
     /// The link of one sample at availability `p_a`, with the Markov rates
     /// of `family` and the station's frame rate `frame_rate_hz` (for
-    /// Gilbert-Elliott); `measured` is the loaded record of a `replay`.
+    /// Gilbert-Elliott); `measured` holds the loaded records of a `replay`,
+    /// one per log path (one log flies as [`AnyLink::Measured`], several
+    /// as [`AnyLink::Logs`]).
     ///
     /// # Errors
     /// [`LinkError`] naming `p_a` or the parameter out of range;
     /// [`LinkError::OutOfRange`] naming `path` for a replay without its
-    /// record.
+    /// records.
     pub fn model(
         &self,
         p_a: f64,
         family: LinkFamily,
         frame_rate_hz: f64,
-        measured: Option<&MeasuredLink>,
+        measured: &[MeasuredLink],
     ) -> Result<AnyLink> {
         let p = Probability::new_named("p_a", p_a)?.get();
         Ok(match self {
@@ -293,13 +329,17 @@ impl LinkSpec {
                 let params = GeParams::new(chain.p.get(), chain.r.get(), *loss_good, *loss_bad)?;
                 AnyLink::GilbertElliott(GilbertElliott::new(params, dt_s, *start)?)
             }
-            Self::Replay { .. } => {
-                AnyLink::Measured(measured.cloned().ok_or(LinkError::OutOfRange {
-                    field: "path",
-                    value: f64::NAN,
-                    allowed: "a loaded log (load the replay's log first)",
-                })?)
-            }
+            Self::Replay { .. } => match measured {
+                [] => {
+                    return Err(LinkError::OutOfRange {
+                        field: "path",
+                        value: f64::NAN,
+                        allowed: "a loaded log (load the replay's log first)",
+                    });
+                }
+                [one] => AnyLink::Measured(one.clone()),
+                many => AnyLink::Logs(LogSet::new(many.to_vec())?),
+            },
         })
     }
 }
@@ -315,6 +355,8 @@ pub enum AnyLink {
     GilbertElliott(GilbertElliott),
     /// A measured record.
     Measured(MeasuredLink),
+    /// Several measured records, one drawn per flight.
+    Logs(LogSet),
 }
 
 impl LinkModel for AnyLink {
@@ -324,6 +366,7 @@ impl LinkModel for AnyLink {
             Self::SemiMarkov(l) => l.availability(),
             Self::GilbertElliott(l) => l.availability(),
             Self::Measured(l) => l.availability(),
+            Self::Logs(l) => l.availability(),
         }
     }
 
@@ -338,6 +381,7 @@ impl LinkModel for AnyLink {
             Self::SemiMarkov(l) => l.sample_trace_into(horizon_s, rng, out),
             Self::GilbertElliott(l) => l.sample_trace_into(horizon_s, rng, out),
             Self::Measured(l) => l.sample_trace_into(horizon_s, rng, out),
+            Self::Logs(l) => l.sample_trace_into(horizon_s, rng, out),
         }
     }
 }
@@ -355,7 +399,7 @@ mod tests {
     fn the_default_is_the_papers_link_and_draws_its_traces() {
         let d = spec(r#"{"family": "markov"}"#);
         assert!(d.is_paper_default());
-        let link = d.model(0.9, LinkFamily::paper(), 50.0, None).unwrap();
+        let link = d.model(0.9, LinkFamily::paper(), 50.0, &[]).unwrap();
         let paper = MarkovLink::paper(0.9).unwrap();
         for i in 0..20 {
             assert_eq!(
@@ -379,7 +423,7 @@ mod tests {
             ));
             s.validate().unwrap();
             for p_a in [0.5, 0.99, 0.99999] {
-                let link = s.model(p_a, LinkFamily::paper(), 50.0, None).unwrap();
+                let link = s.model(p_a, LinkFamily::paper(), 50.0, &[]).unwrap();
                 assert!(
                     (link.availability().get() - p_a).abs() < 1e-12,
                     "{on} {p_a}"

@@ -45,7 +45,7 @@ mod simulator;
 mod trajectory;
 
 pub use guidance::{Guidance, ModalAutopilot, WaypointGuidance};
-pub use mission::{Airspace, Mission, MissionError};
+pub use mission::{Airspace, Mission, MissionError, MissionLink};
 pub use outcome::{FailureReason, Outcome, RunSummary};
 pub use settings::{
     ArrivalRule, Autonomy, CaptureCheck, Jitter, LostLinkPolicy, SampledStation, SimSettings,

@@ -118,12 +118,12 @@ impl SimRunnerFactory {
     pub fn new(mission: Mission) -> Self {
         let settings = mission.default_settings();
         Self {
+            link: LinkChoice::unloaded(&mission),
             mission,
             settings,
             latency: LatencySplit::Symmetric,
             min_altitude_rate_hz: 10.0,
             importance: None,
-            link: LinkChoice::default(),
         }
     }
 

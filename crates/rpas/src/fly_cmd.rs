@@ -346,18 +346,25 @@ fn print_text(flight: &Flight, flown: &Flown) -> Result<()> {
         configuration(&flight.request.factory.settings)
     )?;
     let link = &flight.request.factory.link;
-    if let Some(file) = &link.file {
-        let measured = link.measured.as_ref().map_or(String::new(), |m| {
-            format!(
-                " (on {:.1} % of its {} s, {} outages)",
-                100.0 * m.availability().get(),
-                m.duration_s(),
-                m.outages_s().len()
-            )
-        });
+    if !link.is_paper_default() {
+        let measured: Vec<String> = link
+            .measured
+            .iter()
+            .map(|m| {
+                format!(
+                    " ({}: on {:.1} % of its {} s, {} outages)",
+                    m.source(),
+                    100.0 * m.availability().get(),
+                    m.duration_s(),
+                    m.outages_s().len()
+                )
+            })
+            .collect();
+        let file = link.file.as_deref().unwrap_or("the mission file's [link]");
         outln!(
-            "link file      {} link of {file}{measured}",
-            link.spec.family()
+            "link file      {} link of {file}{}",
+            link.spec.family(),
+            measured.concat()
         )?;
     }
     outln!(

@@ -6,7 +6,7 @@
 
 use anyhow::{Context, Result};
 use clap::Args;
-use commlink::{LinkModel, Substream, substream_rng};
+use commlink::{LinkModel, LinkTrace, MeasuredLink, Substream, substream_rng};
 use mission_sweep::LinkChoice;
 use rcp_metrics::{LinkFamily, MeasuredMetrics, Seconds};
 use serde_json::json;
@@ -44,15 +44,14 @@ pub(crate) fn run(args: &LinkArgs) -> Result<()> {
     let tau = Seconds::new_named("transaction_time_s", args.transaction_time_s)
         .context("--transaction-time-s")?;
     let eps = Seconds::new_named("latency", args.latency).context("--latency")?;
-    let (record, source) = match &link.measured {
-        Some(m) => (m.record().clone(), format!("the record of {}", m.source())),
-        None => {
+    let (records, source) = match &link.measured[..] {
+        [] => {
             if !(args.horizon_s > 0.0 && args.horizon_s <= 1e7) {
                 anyhow::bail!("--horizon-s must be in (0, 1e7] s, got {}", args.horizon_s);
             }
             let model = link
                 .spec
-                .model(args.availability, LinkFamily::paper(), 50.0, None)
+                .model(args.availability, LinkFamily::paper(), 50.0, &[])
                 .context("--availability")?;
             let mut rng = substream_rng(args.seed, 0, Substream::LINK);
             let trace = model.sample_trace(args.horizon_s, &mut rng)?;
@@ -60,10 +59,16 @@ pub(crate) fn run(args: &LinkArgs) -> Result<()> {
                 "a {} s trace at P_A = {} (seed {})",
                 args.horizon_s, args.availability, args.seed
             );
-            (trace, what)
+            (vec![trace], what)
+        }
+        logs => {
+            let names: Vec<&str> = logs.iter().map(MeasuredLink::source).collect();
+            let records = logs.iter().map(|m| m.record().clone()).collect();
+            (records, format!("the records of {}", names.join(", ")))
         }
     };
-    let m = MeasuredMetrics::from_intervals(record.intervals())?;
+    // Several logs are measured as one record of all their intervals.
+    let m = MeasuredMetrics::from_intervals(records.iter().flat_map(LinkTrace::intervals))?;
     let window = Seconds::new(tau.get() + eps.get())?;
     let continuity = m.continuity(window).get();
     let communicability = m.communicability(tau, eps).get();

@@ -9,7 +9,9 @@ use f16_control::{LowLevelController, LqrGains, Waypoint, WaypointAutopilotSetti
 use f16_dynamics::{AeroModel, Envelope, StateVector};
 use serde::Deserialize;
 
-use super::{Airspace, Mission, MissionError, parse_arrival, parse_autonomy, parse_lost_link};
+use super::{
+    Airspace, Mission, MissionError, MissionLink, parse_arrival, parse_autonomy, parse_lost_link,
+};
 use crate::{ArrivalRule, Autonomy, LostLinkPolicy};
 
 /// The `[initial]` table: the initial state.
@@ -85,6 +87,9 @@ struct FileMission {
     waypoints: Vec<FileWaypoint>,
     #[serde(default)]
     airspace: Option<FileAirspace>,
+    /// Read as a value first, so that its errors name the table.
+    #[serde(default)]
+    link: Option<toml::Value>,
 }
 
 /// `v` if it is finite and in `[lo, hi]`, else [`MissionError::OutOfRange`]
@@ -110,7 +115,7 @@ fn range(
 /// Parses a mission file (see the [module docs](super)): the TOML, then each
 /// part in the order its errors are reported (initial state, waypoints,
 /// model, gains, airspace, capture range, time limit, default
-/// configuration).
+/// configuration, link).
 pub(super) fn parse(text: &str) -> Result<Mission, MissionError> {
     let f: FileMission = toml::from_str(text).map_err(|e| MissionError::Parse(e.to_string()))?;
     let initial_state = initial_state(&f.initial)?;
@@ -127,6 +132,7 @@ pub(super) fn parse(text: &str) -> Result<Mission, MissionError> {
     )?;
     let time_limit_s = range("time_limit_s", f.time_limit_s, 0.1, 1e5, "in [0.1, 1e5] s")?;
     let (autonomy, lost_link, arrival) = default_configuration(&f)?;
+    let link = f.link.map(link).transpose()?;
     Ok(Mission {
         name: f.name.unwrap_or_else(|| "custom".to_owned()),
         description: f.description.unwrap_or_default(),
@@ -142,6 +148,7 @@ pub(super) fn parse(text: &str) -> Result<Mission, MissionError> {
         autonomy,
         lost_link,
         arrival,
+        link,
     })
 }
 
@@ -361,6 +368,18 @@ fn airspace(file: Option<&FileAirspace>) -> Result<Option<Airspace>, MissionErro
         north_ft: a.north_ft,
         alt_ft: a.alt_ft,
     }))
+}
+
+/// The `[link]` table as a link spec, checked; relative to the working
+/// directory until [`Mission::load`] sets the file's folder.
+fn link(table: toml::Value) -> Result<MissionLink, MissionError> {
+    let bad = |e: &dyn std::fmt::Display| MissionError::Parse(format!("`[link]`: {e}"));
+    let spec = commlink::LinkSpec::deserialize(table).map_err(|e| bad(&e))?;
+    spec.validate().map_err(|e| bad(&e))?;
+    Ok(MissionLink {
+        spec,
+        dir: std::path::PathBuf::new(),
+    })
 }
 
 /// The mission's default configuration: `autonomy`, `lost_link` and

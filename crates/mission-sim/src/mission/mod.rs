@@ -31,15 +31,25 @@
 //! east_ft = [-12000.0, 4000.0]
 //! north_ft = [-1000.0, 21000.0]
 //! alt_ft = [1000.0, 10000.0]
+//!
+//! [link]                        # optional: the paper's Markov link when absent
+//! family = "replay"             # markov, semi-markov, gilbert-elliott, replay
+//! format = "tlog"               # a replay's log: switches, packets or tlog
+//! path = "c2-link.tlog"         # relative to the mission file
+//! timeout_s = 0.5
 //! ```
-//! Unknown keys are errors; every error names its TOML key.
+//! Unknown keys are errors; every error names its TOML key. The `[link]`
+//! table has the keys of a link file (`commlink::LinkSpec`,
+//! `docs/links.md`); a sweep's `--link FILE` flies another link instead.
 //! [`Mission::to_toml`] writes a mission (a preset, say) as such a file.
 
 mod file;
 mod write;
 
 use std::f64::consts::PI;
+use std::path::{Path, PathBuf};
 
+use commlink::LinkSpec;
 use f16_control::{LowLevelController, Waypoint, WaypointAutopilotSettings};
 use f16_dynamics::{AeroModel, Envelope, StateVector};
 use rcp_metrics::Named;
@@ -57,8 +67,30 @@ pub struct Airspace {
     pub alt_ft: [f64; 2],
 }
 
+/// A mission file's `[link]` table: the link the mission flies unless a
+/// sweep names another.
+#[derive(Clone, PartialEq)]
+pub struct MissionLink {
+    /// The link.
+    pub spec: LinkSpec,
+    /// The folder a replay's `path` is relative to: the mission file's
+    /// (empty for a mission parsed from text: the working directory). Not
+    /// part of the mission's identity (its `Debug`): the log's content is.
+    pub dir: PathBuf,
+}
+
+impl std::fmt::Debug for MissionLink {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.spec.fmt(f)
+    }
+}
+
 /// A waypoint mission.
-#[derive(Debug, Clone, PartialEq)]
+///
+/// Its `Debug` text is its identity in a sweep manifest (the mission
+/// digest): a mission without a `[link]` writes no `link` field, as before
+/// missions had links.
+#[derive(Clone, PartialEq)]
 pub struct Mission {
     /// Short name (a preset's name).
     pub name: String,
@@ -88,6 +120,33 @@ pub struct Mission {
     pub lost_link: LostLinkPolicy,
     /// The mission's default arrival rule.
     pub arrival: ArrivalRule,
+    /// The mission's link (a mission file's `[link]` table); `None`: the
+    /// paper's Markov link.
+    pub link: Option<MissionLink>,
+}
+
+impl std::fmt::Debug for Mission {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let mut d = f.debug_struct("Mission");
+        d.field("name", &self.name)
+            .field("description", &self.description)
+            .field("initial_state", &self.initial_state)
+            .field("waypoints", &self.waypoints)
+            .field("capture_range_ft", &self.capture_range_ft)
+            .field("time_limit_s", &self.time_limit_s)
+            .field("aero", &self.aero)
+            .field("controller", &self.controller)
+            .field("autopilot", &self.autopilot)
+            .field("airspace", &self.airspace)
+            .field("envelope", &self.envelope)
+            .field("autonomy", &self.autonomy)
+            .field("lost_link", &self.lost_link)
+            .field("arrival", &self.arrival);
+        if let Some(link) = &self.link {
+            d.field("link", link);
+        }
+        d.finish()
+    }
 }
 
 /// Bad mission file or preset name.
@@ -225,6 +284,7 @@ impl Mission {
             autonomy: Autonomy::RemotePilot,
             lost_link: LostLinkPolicy::ZeroCommands,
             arrival: ArrivalRule::Paper,
+            link: None,
         }
     }
 
@@ -313,7 +373,14 @@ impl Mission {
                 path: name_or_path.to_owned(),
                 message: e.to_string(),
             })?;
-            return Self::from_toml(&text);
+            let mut mission = Self::from_toml(&text)?;
+            if let Some(link) = &mut mission.link {
+                link.dir = Path::new(name_or_path)
+                    .parent()
+                    .map(Path::to_path_buf)
+                    .unwrap_or_default();
+            }
+            return Ok(mission);
         }
         Self::preset(name_or_path)
     }

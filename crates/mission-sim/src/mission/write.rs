@@ -167,6 +167,19 @@ impl Mission {
                 let _ = writeln!(h, "{key} = [{}, {}]", num(lo), num(hi));
             }
         }
+        if let Some(link) = &self.link {
+            // Under a `link` key, so that nested tables are `[link.on]`.
+            let mut table = toml::Table::new();
+            let spec = toml::Value::try_from(&link.spec);
+            table.insert(
+                "link".into(),
+                spec.map_err(|_| MissionError::NotRepresentable {
+                    what: "link",
+                    why: "its spec has no TOML form",
+                })?,
+            );
+            let _ = write!(h, "\n{table}");
+        }
         Ok(h)
     }
 }

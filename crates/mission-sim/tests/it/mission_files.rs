@@ -117,3 +117,34 @@ fn every_aero_model_name_is_accepted() {
     let e = err(&GOOD.replace("aero = \"morelli\"", "aero = \"stevens-aerobench\""));
     assert!(e.contains("morelli, stevens, stevens-nasa"), "{e}");
 }
+
+#[test]
+fn a_link_table_is_the_missions_link_and_its_errors_name_it() {
+    let with = |link: &str| format!("{GOOD}\n[link]\n{link}");
+    let m = Mission::from_toml(&with("family = \"semi-markov\"\non = { law = \"weibull\", shape = 0.8 }\noff = { law = \"exponential\", mean_s = 2.0 }\n")).unwrap();
+    let link = m.link.as_ref().unwrap();
+    assert_eq!(link.spec.family(), "semi-markov");
+    // Its identity (the `Debug` text the sweep digests) names the link;
+    // without a link there is no `link` field at all.
+    assert!(format!("{m:?}").contains("SemiMarkov"));
+    let plain = Mission::from_toml(GOOD).unwrap();
+    assert!(!format!("{plain:?}").contains(", link:"));
+    assert!(format!("{m:?}").contains(", link:"));
+    // Written back and parsed again, the same mission.
+    assert_eq!(Mission::from_toml(&m.to_toml().unwrap()).unwrap(), m);
+    for (bad, names) in [
+        ("family = \"satellite\"\n", "satellite"),
+        ("family = \"markov\"\ncolour = 1\n", "colour"),
+        (
+            "family = \"replay\"\nformat = \"packets\"\npath = \"x.csv\"\n",
+            "timeout_s",
+        ),
+        (
+            "family = \"semi-markov\"\non = { law = \"gamma\" }\noff = { law = \"exponential\", mean_s = 1.0 }\n",
+            "gamma",
+        ),
+    ] {
+        let e = err(&with(bad));
+        assert!(e.contains("link") && e.contains(names), "{bad}: {e}");
+    }
+}

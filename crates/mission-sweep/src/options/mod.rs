@@ -265,10 +265,11 @@ impl SimOptions {
             }
             f.min_altitude_rate_hz = rate;
         }
-        if let Some(path) = self.path("link") {
-            f.link = LinkChoice::from_file(path)
-                .map_err(|reason| OptionError::new("link", Problem::Invalid { reason }))?;
-        }
+        let link = match self.path("link") {
+            Some(path) => LinkChoice::from_file(path),
+            None => LinkChoice::of_mission(&f.mission),
+        };
+        f.link = link.map_err(|reason| OptionError::new("link", Problem::Invalid { reason }))?;
         if let Some(start) = self.choice::<StartState>("link_start") {
             match &mut f.link.spec {
                 LinkSpec::Markov { start: s }

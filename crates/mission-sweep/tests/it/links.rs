@@ -71,8 +71,132 @@ fn a_replayed_switch_log_is_flown_switch_for_switch() {
     }
     let d = f.describe();
     assert_eq!(d["link"]["spec"]["family"], "replay");
-    assert_eq!(d["link"]["measured"]["outages"], 2);
-    assert_eq!(d["link"]["measured"]["duration_s"], 400.0);
+    let log = &d["link"]["measured"]["logs"][0];
+    assert_eq!(log["outages"], 2);
+    assert_eq!(log["duration_s"], 400.0);
+    assert_eq!(log["initial_on"], true);
+    assert_eq!(log["switches_s"], serde_json::json!([5.0, 5.4, 20.0, 20.3]));
+}
+
+/// `paper-s2` as a mission file in `dir` with `link` as its `[link]`
+/// table.
+fn mission_with_link(dir: &Path, link: &str) -> PathBuf {
+    let toml = Mission::paper_s2().to_toml().unwrap();
+    let path = dir.join("mission.toml");
+    std::fs::write(&path, format!("{toml}\n[link]\n{link}")).unwrap();
+    path
+}
+
+#[test]
+fn a_mission_files_link_is_flown_unless_a_link_file_is_given() {
+    let dir = scratch("mission-link");
+    std::fs::write(
+        dir.join("field.csv"),
+        "t_s,state\n0,on\n7,off\n7.5,on\n400,end\n",
+    )
+    .unwrap();
+    let path = mission_with_link(
+        &dir,
+        "family = \"replay\"\nformat = \"switches\"\npath = \"field.csv\"\n",
+    );
+    let mission = Mission::load(path.to_str().unwrap()).unwrap();
+    assert_eq!(mission.link.as_ref().unwrap().dir, dir);
+    // Written back, the mission keeps its link.
+    let again = Mission::from_toml(&mission.to_toml().unwrap()).unwrap();
+    assert_eq!(
+        again.link.unwrap().spec,
+        mission.link.as_ref().unwrap().spec
+    );
+    let f = SimOptions::default().factory(mission.clone()).unwrap();
+    let mut runner = f.build_runner().unwrap();
+    let sample = SampleSpec {
+        index: 0,
+        p_a: 0.5,
+        eps_s: 0.0,
+        master_seed: 9,
+    };
+    runner.fly_summary(&sample).unwrap();
+    assert_eq!(runner.simulator().last_trace().switches_s(), &[7.0, 7.5]);
+    let d = f.describe();
+    assert_eq!(d["link"]["file"], serde_json::Value::Null);
+    assert_eq!(d["link"]["spec"]["family"], "replay");
+    assert!(d["link"]["digest"].is_string());
+    // The mission's identity covers its link: not the preset's digest.
+    let preset = SimRunnerFactory::new(Mission::paper_s2()).describe();
+    assert_ne!(d["mission_digest"], preset["mission_digest"]);
+    // A link file flies instead.
+    let other = factory(&dir, path.to_str().unwrap(), "family = \"markov\"\n", &[]);
+    let mut runner = other.build_runner().unwrap();
+    let always_on = SampleSpec { p_a: 1.0, ..sample };
+    runner.fly_summary(&always_on).unwrap();
+    assert!(runner.simulator().last_trace().switches_s().is_empty());
+    // Built without the options, the replay is refused, not flown as Markov.
+    let unloaded = SimRunnerFactory::new(mission);
+    let e = unloaded
+        .build_runner()
+        .unwrap()
+        .fly_summary(&sample)
+        .unwrap_err();
+    assert!(e.to_string().contains("path"), "{e}");
+    // A missing log is named with the mission's table.
+    std::fs::remove_file(dir.join("field.csv")).unwrap();
+    let mission = Mission::load(path.to_str().unwrap()).unwrap();
+    let e = SimOptions::default()
+        .factory(mission)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("[link]") && e.contains("field.csv"), "{e}");
+}
+
+#[test]
+fn a_replay_of_several_logs_flies_each_of_them() {
+    let dir = scratch("several-logs");
+    std::fs::write(dir.join("a.csv"), "t_s,state\n0,on\n5,off\n6,on\n400,end\n").unwrap();
+    std::fs::write(
+        dir.join("b.csv"),
+        "t_s,state\n0,on\n30,off\n30.2,on\n400,end\n",
+    )
+    .unwrap();
+    let f = factory(
+        &dir,
+        "paper-s2",
+        "family = \"replay\"\nformat = \"switches\"\npaths = [\"a.csv\", \"b.csv\"]\n",
+        &[],
+    );
+    let mut runner = f.build_runner().unwrap();
+    let mut seen = std::collections::BTreeSet::new();
+    for index in 0..24 {
+        let sample = SampleSpec {
+            index,
+            p_a: 0.5,
+            eps_s: 0.0,
+            master_seed: 9,
+        };
+        runner.fly_summary(&sample).unwrap();
+        let switches = runner.simulator().last_trace().switches_s().to_vec();
+        assert!(
+            switches == [5.0, 6.0] || switches == [30.0, 30.2],
+            "{switches:?}"
+        );
+        seen.insert(format!("{switches:?}"));
+    }
+    assert_eq!(seen.len(), 2, "both logs flown: {seen:?}");
+    let d = f.describe();
+    let measured = &d["link"]["measured"];
+    assert_eq!(measured["logs"].as_array().unwrap().len(), 2);
+    let mean = (399.0 / 400.0 + 399.8 / 400.0) / 2.0;
+    assert!((measured["availability"].as_f64().unwrap() - mean).abs() < 1e-12);
+    // `path` and `paths` together are refused by name.
+    let file = dir.join("both.toml");
+    std::fs::write(
+        &file,
+        "family = \"replay\"\nformat = \"switches\"\npath = \"a.csv\"\npaths = [\"b.csv\"]\n",
+    )
+    .unwrap();
+    let mut o = SimOptions::default();
+    o.set("link", text(file.to_str().unwrap())).unwrap();
+    let e = o.factory(Mission::paper_s2()).unwrap_err().to_string();
+    assert!(e.contains("path") && e.contains("not both"), "{e}");
 }
 
 #[test]

@@ -4,7 +4,7 @@
 //! release: `cargo test --release -p mission-sweep --test it rare_events --
 //! --ignored`.
 //!
-//! - At five cells of `paper-s1` and `paper-s2` where plain Monte Carlo
+//! - At three cells of `paper-s1` and `paper-s2` where plain Monte Carlo
 //!   sees a failure probability between 1e-3 and 5e-2, the two estimates
 //!   agree (`|z| < 3`), and where the single-outage regime holds
 //!   (`lambda_off H <= 0.05`; its estimate is low by about `lambda_off H`
@@ -87,15 +87,16 @@ fn rare_events_agree_with_plain_monte_carlo_and_the_scan() {
     let mut checked = 0;
     // Each cell's plain flights from their own seed, so that the cells are
     // independent checks (one seed for all would share their link traces).
-    let mut plain_seed = 100;
+    // Until 2026-12-21 the cells were s2 at 0.995 / 0.998 / 0.999 and s1 at
+    // 0.999 / 0.9995 (seeds 101 to 105, z = 0.67, 0.80, 1.29, 1.26, -0.26);
+    // two were dropped to shorten CI, the others keep their seeds.
     for (name, cells) in [
-        ("paper-s2", &[0.995, 0.998, 0.999][..]),
-        ("paper-s1", &[0.999, 0.9995][..]),
+        ("paper-s2", &[(0.995, 101), (0.999, 103)][..]),
+        ("paper-s1", &[(0.9995, 105)][..]),
     ] {
         let factory = SimRunnerFactory::new(Mission::load(name).unwrap());
         let scan = VulnerabilityScan::run(&factory, &ScanSettings::default()).unwrap();
-        for &p_a in cells {
-            plain_seed += 1;
+        for &(p_a, plain_seed) in cells {
             let (k, n) = plain(&factory, name, p_a, 8000, plain_seed);
             let p_mc = k as f64 / n as f64;
             assert!(

@@ -232,3 +232,39 @@ fn a_row_of_a_semi_markov_link_sweep_is_flown_again_bit_for_bit() {
         "--link: cannot read",
     );
 }
+
+#[test]
+fn a_row_of_a_mission_with_a_link_table_is_flown_again_bit_for_bit() {
+    // The example mission replays a MAVLink log from its `[link]` table.
+    let mission = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../examples/missions/paper-s2-tlog-link.toml");
+    let mission = mission.to_str().unwrap();
+    let dir = scratch("mission-link");
+    let d = dir.to_str().unwrap();
+    let out = rpas(&[
+        "sweep",
+        "--mission",
+        mission,
+        "--samples",
+        "6",
+        "--seed",
+        "5",
+        "--quiet",
+        "--out",
+        d,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (manifest, rows) = read_sweep(&dir).unwrap();
+    let link = &manifest.fingerprint.runner["link"];
+    assert_eq!(link["spec"]["format"], "tlog");
+    assert_eq!(link["measured"]["logs"][0]["outages"], 2);
+    for row in &rows {
+        let i = row.spec.index.to_string();
+        let v = json(&["fly", "--from-sweep", d, "--sample", &i, "--json"]);
+        assert_eq!(v["from_sweep"]["row_matches"], true, "sample {i}: {v}");
+    }
+}

@@ -247,8 +247,11 @@ fn report_writes_an_index_with_every_figure_and_the_test_double_warning() {
         assert!(dir.join(fig).exists(), "{fig}");
     }
     // The default runner is the simulator: a tiny report (2 samples per
-    // split, the trajectory figures, a latency scan at 0, 50 and 100 ms)
-    // carries no test-double warning.
+    // split, the trajectory figures, a latency scan at 0, 50 and 100 ms, a
+    // failure-probability section at one availability from 40 flights)
+    // carries no test-double warning. (The default rare section, 1,300
+    // flights at each of four availabilities, ran 456 s in this debug
+    // build.)
     let sim_dir = scratch("report-sim");
     let out = rpas(&[
         "report",
@@ -258,6 +261,12 @@ fn report_writes_an_index_with_every_figure_and_the_test_double_warning() {
         "10",
         "--latency-scan-step-s",
         "0.05",
+        "--rare-pa",
+        "0.99",
+        "--rare-samples",
+        "24",
+        "--rare-pilot-samples",
+        "16",
         "--quiet",
         "--out",
         sim_dir.to_str().unwrap(),
@@ -281,4 +290,14 @@ fn report_writes_an_index_with_every_figure_and_the_test_double_warning() {
     }
     assert!(html.contains("Why latency breaks the mission"));
     assert!(html.contains("Linear margins of the flown gains"));
+    assert!(html.contains("Failure probability at high availability"));
+    for split in ["remote-pilot", "remote-autopilot"] {
+        let estimate = sim_dir.join(format!("rare-{split}/pa-0.99/estimate.json"));
+        assert!(estimate.exists(), "{}", estimate.display());
+        assert!(
+            sim_dir
+                .join(format!("rare-{split}/vulnerability.png"))
+                .exists()
+        );
+    }
 }
