@@ -5,7 +5,7 @@ use std::path::Path;
 
 use crate::plot::{
     Field, MapKind, MapLayers, PlotError, cell_map, communicability_plot, heatmap_layered,
-    latency_limit_plot,
+    latency_limit_plot, outage_figure,
 };
 use crate::{Figure, TEST_DOUBLE_NOTE};
 use mission_analysis::envelope::{EnvelopeReport, Histogram2d};
@@ -248,6 +248,16 @@ pub fn envelope_figures(
         png: p[0].clone(),
         caption: "Largest latency up to which success stays at or above each level: lines and shaded bands from the fitted surface (estimate, and the band's lower and upper surfaces), points and bars per availability band from the bins (estimate, Wilson conservative and optimistic bounds).".into(),
     });
+    if let Some(m) = report.link.as_ref().and_then(|l| l.measured.as_ref()) {
+        let p = outage_figure(&out.join("link-outages"), m, &report.mission)?;
+        figs.push(Figure {
+            png: p[0].clone(),
+            caption: format!(
+                "The measured link's outage lengths: P(outage > d) of its {} outages (P_A flown {:.4}), against the exponential law of the same mean that the paper's Markov link assumes; a measured curve above it at long d is a heavier tail than the Markov model's.",
+                m.outages, m.availability
+            ),
+        });
+    }
     Ok(figs)
 }
 

@@ -54,7 +54,16 @@ pub struct RareSection {
 /// The failure-probability section.
 fn rare_html(h: &mut String, out: &Path, r: &RareSection) {
     h.push_str(
-        "<h2>Failure probability at high availability</h2><p>Importance sampling of the          link's outages (<code>rpas rare</code>; <code>docs/rare-events.md</code>): every          sampled link trace has an outage before the end of the no-outage flight, the outages          are tilted longer and more frequent by the cross-entropy method, and each flight is          weighted by its likelihood ratio. The scan column is the independent single-outage          estimate from the shortest fatal outage d*(t0) (figures below), trustworthy where          lambda_off H is small. k-hat above 0.7 or few failures: do not trust the          interval.</p><table><tr><th>configuration</th><th>P_A</th><th>p</th>         <th>95% interval</th><th>95% upper bound</th><th>CoV</th><th>flights (pilots)</th>         <th>failures</th><th>k-hat</th><th>speed-up</th><th>scan p</th></tr>",
+        "<h2>Failure probability at high availability</h2><p>Importance sampling of the \
+         link's outages (<code>rpas rare</code>; <code>docs/rare-events.md</code>): every \
+         sampled link trace has an outage before the end of the no-outage flight, the outages \
+         are tilted longer and more frequent by the cross-entropy method, and each flight is \
+         weighted by its likelihood ratio. The scan column is the independent single-outage \
+         estimate from the shortest fatal outage d*(t0) (figures below), trustworthy where \
+         lambda_off H is small. k-hat above 0.7 or few failures: do not trust the \
+         interval.</p><table><tr><th>configuration</th><th>P_A</th><th>p</th>\
+         <th>95% interval</th><th>95% upper bound</th><th>CoV</th><th>flights (pilots)</th>\
+         <th>failures</th><th>k-hat</th><th>speed-up</th><th>scan p</th></tr>",
     );
     let sci = |x: f64| format!("{x:.2e}");
     for row in &r.rows {
@@ -251,6 +260,7 @@ pub fn index_html(out: &Path, page: &IndexPage<'_>) -> String {
     }
     let _ = write!(h, "</table><p>Total report time: {total_s:.1} s.</p>");
     if let Some(first) = sections.first() {
+        tables::link_table(&mut h, &first.report);
         tables::how_to_read(&mut h, &first.report);
     }
     h.push_str(

@@ -16,6 +16,63 @@ pub(super) fn ms(x: f64) -> String {
     format!("{:.0}", 1e3 * x)
 }
 
+/// The link the sweep flew, when it is not the paper's: its family and
+/// spec, and a replayed log's measured availability, continuity over
+/// `tau_msg` and outage statistics (the figure of its outage lengths is
+/// among the configuration's figures).
+pub(super) fn link_table(h: &mut String, r: &EnvelopeReport) {
+    let Some(l) = &r.link else {
+        return;
+    };
+    let source = l.file.as_deref().map_or(
+        "the mission file's <code>[link]</code> table".to_string(),
+        |f| format!("<code>{}</code>", escape(f)),
+    );
+    let _ = write!(
+        h,
+        "<h2>The link flown</h2><p>Not the paper's Markov link: a <b>{}</b> link from {source} \
+         (<code>docs/links.md</code>), spec <code>{}</code>. The importance sampler of the \
+         failure-probability section tilts only the paper's link, so this report has none.",
+        escape(&l.family),
+        escape(&l.spec.to_string())
+    );
+    let Some(m) = &l.measured else {
+        h.push_str(" The availability axis P_A is the family's, as the docs state.</p>");
+        return;
+    };
+    let _ = write!(
+        h,
+        " A replay of measured logs: the P_A axis is not used, the measured record is flown \
+         (its RCP metrics from <code>rcp_metrics::MeasuredMetrics</code>, the logs \
+         pooled).</p><table><tr><th>logs</th><th>recorded (s)</th><th>P_A flown (mean of the \
+         logs)</th><th>P_A pooled</th><th>P_C(tau_msg = {:.4} s)</th><th>outages</th>\
+         <th>mean (s)</th><th>median (s)</th><th>95% (s)</th><th>longest (s)</th>\
+         <th>mean on (s)</th></tr><tr><td>{}</td><td>{:.1}</td><td>{:.6}</td><td>{:.6}</td>\
+         <td>{:.6}</td><td>{}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td>\
+         <td>{:.3}</td></tr></table>",
+        m.tau_msg_s,
+        m.logs,
+        m.duration_s,
+        m.availability,
+        m.pooled_availability,
+        m.continuity,
+        m.outages,
+        m.mean_outage_s,
+        m.median_outage_s,
+        m.p95_outage_s,
+        m.max_outage_s,
+        m.mean_on_s
+    );
+}
+
+/// `s` with the HTML special characters escaped.
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
 /// How to read the figures: the resolution rule, the crossed-out bins, the
 /// bands and the fitted surface, with `r`'s numbers.
 pub(super) fn how_to_read(h: &mut String, r: &EnvelopeReport) {

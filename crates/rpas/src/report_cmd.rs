@@ -228,6 +228,16 @@ fn rare_section(args: &ReportArgs) -> Result<Option<RareSection>> {
     };
     for (split, autonomy) in SPLITS {
         let factory = factory(args, autonomy)?;
+        if !factory.link.is_paper_default() {
+            // The page's link section says why there is no section.
+            if !args.quiet {
+                errln!(
+                    "note: no failure-probability section: the importance sampler tilts only the paper's Markov link, and this report flies a {} link",
+                    factory.link.spec.family()
+                )?;
+            }
+            return Ok(None);
+        }
         let dir = args.out.join(format!("rare-{split}"));
         let scan = VulnerabilityScan::run(
             &factory,

@@ -16,6 +16,9 @@
 //! - [`max_tolerable_latency`]: for each availability band, the largest
 //!   latency up to which the success rate stays at or above a level, with
 //!   a conservative and an optimistic bound from the Wilson intervals.
+//! - [`link_summary`]: the link the sweep flew when it is not the paper's,
+//!   and a replayed log's availability, continuity and outage-length
+//!   distribution.
 //!
 //! ```
 //! use mission_analysis::envelope::{histogram, wilson_interval};
@@ -29,6 +32,7 @@
 mod cells;
 mod communicability;
 mod limits;
+mod link;
 mod output;
 
 pub use crate::histogram::{
@@ -38,6 +42,7 @@ pub use crate::stats::{Z_95, bin_index, wilson_interval};
 pub use cells::{GridCell, grid_cells};
 pub use communicability::{CommRow, communicability_table, p_comm, supported_communicability};
 pub use limits::{LatencyLimitRow, grid_latency_limits, max_tolerable_latency};
+pub use link::{LinkSummary, MeasuredSummary, link_summary};
 pub use output::{EnvelopeReport, build_report, write_report};
 
 use rcp_metrics::{Bitrate, Compact, LinkFamily, transaction_time};
@@ -145,6 +150,10 @@ pub enum EnvelopeError {
     /// The surface settings are out of range.
     #[error(transparent)]
     Surface(#[from] crate::surface::SurfaceError),
+    /// The manifest's record of the link is malformed (the message names
+    /// the field).
+    #[error("{0}")]
+    Link(String),
     /// Writing an output file failed.
     #[error("{}: {message}", path.display())]
     Write {

@@ -5,9 +5,9 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use super::{
-    CommRow, EnvelopeError, EnvelopeSettings, GridCell, Histogram2d, LatencyLimitRow,
-    SkippedResolution, grid_cells, grid_latency_limits, histogram, max_tolerable_latency,
-    supported_communicability, supported_resolutions, wilson_interval,
+    CommRow, EnvelopeError, EnvelopeSettings, GridCell, Histogram2d, LatencyLimitRow, LinkSummary,
+    SkippedResolution, grid_cells, grid_latency_limits, histogram, link_summary,
+    max_tolerable_latency, supported_communicability, supported_resolutions, wilson_interval,
 };
 use crate::surface::{
     Calibration, SuccessSurface, SurfaceLimit, SurfacePoint, fit_surface, observations,
@@ -36,6 +36,9 @@ pub struct EnvelopeReport {
     pub mission: String,
     /// The runner's settings, from the manifest.
     pub runner: serde_json::Value,
+    /// The link flown when it is not the paper's, with a replayed log's
+    /// RCP metrics and outage lengths (continuity over `tau_msg_s`).
+    pub link: Option<LinkSummary>,
     /// Runs.
     pub runs: u64,
     /// Successful runs.
@@ -181,6 +184,8 @@ pub fn build_report(
         0.0
     };
     let runner = manifest.fingerprint.runner.clone();
+    let tau_msg_s = settings.tau_msg_s()?;
+    let link = link_summary(&runner, tau_msg_s).map_err(EnvelopeError::Link)?;
     Ok(EnvelopeReport {
         test_double: runner
             .get("test_double")
@@ -189,13 +194,14 @@ pub fn build_report(
         sweep_id: manifest.sweep_id.clone(),
         mission: manifest.fingerprint.mission.clone(),
         runner,
+        link,
         runs,
         successes,
         success_rate,
         success_rate_ci: wilson_interval(successes, runs, settings.z).unwrap_or((0.0, 1.0)),
         sweep_elapsed_s: manifest.timing.elapsed_s,
         sweep_samples_per_s: manifest.timing.samples_per_s,
-        tau_msg_s: settings.tau_msg_s()?,
+        tau_msg_s,
         pa_range,
         eps_range_s,
         histograms,
@@ -216,7 +222,8 @@ pub fn build_report(
 /// `success-NxN.csv` per histogram, `cells.csv` for a grid design,
 /// `communicability.csv`, `max-latency.csv` and, with a surface,
 /// `surface.csv` (the surface and its band on a 51 x 51 grid) and
-/// `max-latency-surface.csv`. Returns the paths written.
+/// `max-latency-surface.csv`, and for a replayed link `link-outages.csv`
+/// (every outage, s, sorted). Returns the paths written.
 ///
 /// # Errors
 /// [`EnvelopeError::Write`] naming the file.
@@ -260,6 +267,18 @@ pub fn write_report(dir: &Path, report: &EnvelopeReport) -> Result<Vec<PathBuf>,
         csv("max-latency-surface.csv".into(), &|p| {
             write_csv(p, &report.surface_limits)
         })?;
+    }
+    if let Some(m) = report.link.as_ref().and_then(|l| l.measured.as_ref()) {
+        #[derive(Serialize)]
+        struct Outage {
+            outage_s: f64,
+        }
+        let rows: Vec<Outage> = m
+            .outage_durations_s
+            .iter()
+            .map(|&outage_s| Outage { outage_s })
+            .collect();
+        csv("link-outages.csv".into(), &|p| write_csv(p, &rows))?;
     }
     Ok(written)
 }

@@ -267,4 +267,59 @@ fn a_row_of_a_mission_with_a_link_table_is_flown_again_bit_for_bit() {
         let v = json(&["fly", "--from-sweep", d, "--sample", &i, "--json"]);
         assert_eq!(v["from_sweep"]["row_matches"], true, "sample {i}: {v}");
     }
+    // The envelope shows the measured link beside the results, from the
+    // manifest alone: its outages (0.4 s and 2.6 s, as the log's writer
+    // made them) as a CSV and a figure.
+    let env = dir.join("envelope");
+    let out = rpas(&["envelope", d, "--out", env.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(env.join("envelope.json")).unwrap()).unwrap();
+    let m = &report["link"]["measured"];
+    assert_eq!(report["link"]["family"], "replay");
+    assert_eq!(m["outages"], 2);
+    let outages: Vec<f64> = m["outage_durations_s"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert!(
+        (outages[0] - 0.4).abs() < 1e-9 && (outages[1] - 2.6).abs() < 1e-9,
+        "{outages:?}"
+    );
+    assert!((m["availability"].as_f64().unwrap() - 0.949_917).abs() < 1e-6);
+    let csv = std::fs::read_to_string(env.join("link-outages.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+    assert!(env.join("link-outages.png").exists());
+    // And so does the report, without a failure-probability section (the
+    // sampler tilts only the paper's link).
+    let rep = dir.join("report");
+    let out = rpas(&[
+        "report",
+        "--mission",
+        mission,
+        "--samples",
+        "2",
+        "--resolutions",
+        "10",
+        "--latency-scan-max-s",
+        "0",
+        "--quiet",
+        "--out",
+        rep.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let html = std::fs::read_to_string(rep.join("index.html")).unwrap();
+    assert!(html.contains("The link flown") && html.contains("P_C(tau_msg"));
+    assert!(html.contains("envelope-remote-pilot/link-outages.png"));
+    assert!(!html.contains("Failure probability at high availability"));
 }
