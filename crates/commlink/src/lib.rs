@@ -81,6 +81,7 @@ mod error;
 mod gilbert_elliott;
 pub mod importance;
 mod latency;
+mod log_set;
 mod markov;
 mod measured;
 mod model;
@@ -97,8 +98,9 @@ pub use delay_line::{DelayLine, DelayLineSettings, Interpolation, MAX_DELAY_LINE
 pub use error::{LinkError, Result};
 pub use gilbert_elliott::{GeParams, GilbertElliott};
 pub use latency::{LatencyModel, LinkLatency, OvertakingRule, TruncatedNormal};
+pub use log_set::LogSet;
 pub use markov::MarkovLink;
-pub use measured::{LatencyStats, LogSet, MeasuredLink, Window};
+pub use measured::{LatencyStats, MeasuredLink, Window};
 pub use model::{LinkModel, StartState};
 pub use seed::{SampleRng, Substream, sample_rng, substream_rng};
 pub use semi_markov::{DwellLaw, SemiMarkovLink};

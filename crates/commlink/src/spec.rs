@@ -30,8 +30,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{LinkError, Result};
 use crate::gilbert_elliott::{GeParams, GilbertElliott};
+use crate::log_set::LogSet;
 use crate::markov::MarkovLink;
-use crate::measured::{LogSet, MeasuredLink, Window};
+use crate::measured::{MeasuredLink, Window};
 use crate::model::{LinkModel, StartState};
 use crate::seed::SampleRng;
 use crate::semi_markov::{DwellLaw, SemiMarkovLink};

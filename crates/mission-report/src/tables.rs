@@ -63,6 +63,21 @@ pub(super) fn link_table(h: &mut String, r: &EnvelopeReport) {
         m.max_outage_s,
         m.mean_on_s
     );
+    for (k, l) in m.packet_latency.iter().enumerate() {
+        let _ = write!(
+            h,
+            "<p>Packet log {}: {} of {} packets received, one-way latency mean {:.1} ms, \
+             median {:.1} ms, 95% {:.1} ms, largest {:.1} ms (the sweep's latency axis eps is \
+             the latency flown).</p>",
+            k + 1,
+            l.received,
+            l.sent,
+            1e3 * l.mean_s,
+            1e3 * l.median_s,
+            1e3 * l.p95_s,
+            1e3 * l.max_s
+        );
+    }
 }
 
 /// `s` with the HTML special characters escaped.

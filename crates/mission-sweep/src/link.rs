@@ -143,7 +143,8 @@ impl LinkChoice {
     /// the spec, and for a replay the measured availability (the mean over
     /// its logs) and each log's length, outage count and record (initial
     /// state and switch times, from which `mission-analysis` reports the
-    /// outage-length distribution beside the envelope).
+    /// outage-length distribution beside the envelope), and a packet log's
+    /// latency statistics.
     #[must_use]
     pub fn describe(&self) -> serde_json::Value {
         let mut d = json!({
@@ -156,13 +157,27 @@ impl LinkChoice {
                 .measured
                 .iter()
                 .map(|m| {
-                    json!({
+                    let mut log = json!({
                         "availability": m.availability().get(),
                         "duration_s": m.duration_s(),
                         "outages": m.outages_s().len(),
                         "initial_on": m.record().initial_on(),
                         "switches_s": m.record().switches_s(),
-                    })
+                    });
+                    if let (Some(l), Some(map)) = (m.latency(), log.as_object_mut()) {
+                        map.insert(
+                            "latency".into(),
+                            json!({
+                                "sent": l.sent,
+                                "received": l.received,
+                                "mean_s": l.mean_s,
+                                "median_s": l.median_s,
+                                "p95_s": l.p95_s,
+                                "max_s": l.max_s,
+                            }),
+                        );
+                    }
+                    log
                 })
                 .collect();
             let n = self.measured.len() as f64;

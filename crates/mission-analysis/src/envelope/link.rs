@@ -50,6 +50,27 @@ pub struct MeasuredSummary {
     pub continuity: f64,
     /// Every outage (s), sorted: the distribution's figure and CSV.
     pub outage_durations_s: Vec<f64>,
+    /// The per-packet latency of each packet log, in the spec's order
+    /// (empty for switch and telemetry logs).
+    pub packet_latency: Vec<PacketLatency>,
+}
+
+/// The one-way latency statistics of a packet log (s), as the manifest
+/// records them (`commlink::LatencyStats`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, serde::Deserialize)]
+pub struct PacketLatency {
+    /// Packets sent.
+    pub sent: u64,
+    /// Packets received.
+    pub received: u64,
+    /// Mean (s).
+    pub mean_s: f64,
+    /// Median (s).
+    pub median_s: f64,
+    /// 95th percentile (s).
+    pub p95_s: f64,
+    /// Largest (s).
+    pub max_s: f64,
 }
 
 /// The link of the manifest's runner description `runner` (its `link`
@@ -121,8 +142,15 @@ fn measured_summary(m: &serde_json::Value, tau_msg_s: f64) -> Result<MeasuredSum
         .and_then(serde_json::Value::as_array)
         .ok_or("manifest: `link.measured.logs` is missing")?;
     let mut all = Vec::new();
+    let mut packet_latency = Vec::new();
     for (k, log) in logs.iter().enumerate() {
         all.extend(intervals(log, k)?);
+        if let Some(l) = log.get("latency") {
+            packet_latency.push(
+                serde_json::from_value(l.clone())
+                    .map_err(|e| format!("manifest: `link.measured.logs[{k}].latency`: {e}"))?,
+            );
+        }
     }
     let mut outage_durations_s: Vec<f64> = all
         .iter()
@@ -149,6 +177,7 @@ fn measured_summary(m: &serde_json::Value, tau_msg_s: f64) -> Result<MeasuredSum
         tau_msg_s,
         continuity: metrics.continuity(tau).get(),
         outage_durations_s,
+        packet_latency,
     })
 }
 
@@ -165,7 +194,9 @@ mod tests {
             "spec": {"family": "replay", "format": "switches", "paths": ["a.csv", "b.csv"]},
             "measured": {"availability": 0.9, "logs": [
                 {"initial_on": true, "duration_s": 10.0, "switches_s": [2.0, 3.0]},
-                {"initial_on": false, "duration_s": 10.0, "switches_s": [0.5]},
+                {"initial_on": false, "duration_s": 10.0, "switches_s": [0.5],
+                 "latency": {"sent": 10, "received": 9, "mean_s": 0.1, "median_s": 0.09,
+                             "p95_s": 0.2, "max_s": 0.3}},
             ]},
         }});
         let s = link_summary(&runner, 0.5).unwrap().unwrap();
@@ -177,6 +208,8 @@ mod tests {
         assert!((m.pooled_availability - 18.5 / 20.0).abs() < 1e-15);
         // On periods 2, 7 and 9.5 s: P_C(0.5) = (1.5 + 6.5 + 9) / 18.5.
         assert!((m.continuity - 17.0 / 18.5).abs() < 1e-15);
+        assert_eq!(m.packet_latency.len(), 1);
+        assert_eq!(m.packet_latency[0].received, 9);
         let bad = json!({"link": {"spec": {"family": "replay"}, "measured": {"availability": 1.0, "logs": [{"duration_s": 1.0}]}}});
         let e = link_summary(&bad, 0.1).unwrap_err();
         assert!(e.contains("logs[0].initial_on"), "{e}");

@@ -42,7 +42,7 @@ pub use crate::stats::{Z_95, bin_index, wilson_interval};
 pub use cells::{GridCell, grid_cells};
 pub use communicability::{CommRow, communicability_table, p_comm, supported_communicability};
 pub use limits::{LatencyLimitRow, grid_latency_limits, max_tolerable_latency};
-pub use link::{LinkSummary, MeasuredSummary, link_summary};
+pub use link::{LinkSummary, MeasuredSummary, PacketLatency, link_summary};
 pub use output::{EnvelopeReport, build_report, write_report};
 
 use rcp_metrics::{Bitrate, Compact, LinkFamily, transaction_time};

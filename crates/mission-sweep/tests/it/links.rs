@@ -451,3 +451,31 @@ fn a_gilbert_elliott_link_loses_frames_of_the_sampled_station() {
     }
     assert_eq!(f.describe()["link"]["spec"]["family"], "gilbert-elliott");
 }
+
+#[test]
+fn a_packet_logs_latency_is_recorded_beside_its_outages() {
+    let dir = scratch("packets");
+    // 20 Hz for 300 s, 0.05 s one way, packets 100 to 119 lost (a 1 s gap).
+    let mut log = String::from("seq,send_s,recv_s\n");
+    for k in 0..6000_u32 {
+        let t = f64::from(k) * 0.05;
+        if (100..120).contains(&k) {
+            log.push_str(&format!("{k},{t},\n"));
+        } else {
+            log.push_str(&format!("{k},{t},{}\n", t + 0.05));
+        }
+    }
+    std::fs::write(dir.join("packets.csv"), log).unwrap();
+    let f = factory(
+        &dir,
+        "paper-s2",
+        "family = \"replay\"\nformat = \"packets\"\npath = \"packets.csv\"\ntimeout_s = 0.2\nwrap = true\n",
+        &[],
+    );
+    let d = f.describe();
+    let log = &d["link"]["measured"]["logs"][0];
+    assert_eq!(log["outages"], 1);
+    assert_eq!(log["latency"]["sent"], 6000);
+    assert_eq!(log["latency"]["received"], 5980);
+    assert!((log["latency"]["median_s"].as_f64().unwrap() - 0.05).abs() < 1e-9);
+}
