@@ -117,3 +117,31 @@ fn every_name_option_lists_the_names_of_its_one_table() {
     }
     assert_eq!(SimOptions::names().len(), OPTIONS.len());
 }
+
+#[test]
+fn the_mission_files_configuration_keys_are_options_with_the_same_names() {
+    // A mission file's `autonomy`, `lost_link` and `arrival` are the
+    // options of those names (the mission's default, which the options
+    // override), read through the same name tables.
+    let preset = Mission::paper_s2().to_toml().unwrap();
+    for key in ["autonomy", "lost_link", "arrival"] {
+        assert!(SimOptions::names().contains(&key), "{key}");
+        let line = preset
+            .lines()
+            .find(|l| l.starts_with(&format!("{key} = ")))
+            .unwrap();
+        let file = preset.replace(line, &format!("{key} = \"bogus\""));
+        let Err(mission_sim::MissionError::UnknownName { allowed, .. }) = Mission::from_toml(&file)
+        else {
+            panic!("{key}: a bad name is not refused");
+        };
+        let option = SimOptions::default()
+            .set(key, text("bogus"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            option.contains(&allowed),
+            "{key}: {option} against {allowed}"
+        );
+    }
+}
