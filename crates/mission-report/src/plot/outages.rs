@@ -24,20 +24,10 @@ pub fn outage_figure(
     m: &MeasuredSummary,
     title: &str,
 ) -> Result<Vec<PathBuf>, PlotError> {
-    ensure_font()?;
-    let png = stem.with_extension("png");
-    let svg = stem.with_extension("svg");
-    {
-        let area = BitMapBackend::new(&png, SIZE).into_drawing_area();
-        draw(&area, m, title).map_err(draw_err(&png))?;
-        area.present().map_err(draw_err(&png))?;
-    }
-    {
-        let area = SVGBackend::new(&svg, SIZE).into_drawing_area();
-        draw(&area, m, title).map_err(draw_err(&svg))?;
-        area.present().map_err(draw_err(&svg))?;
-    }
-    Ok(vec![png, svg])
+    both!(stem, SIZE, |root| {
+        draw(root, m, title)?;
+        Ok(())
+    })
 }
 
 fn err(x: &dyn std::fmt::Display) -> String {
