@@ -10,7 +10,7 @@ use mission_sim::Mission;
 use mission_sweep::options::{OptionValue, SimOptions};
 use mission_sweep::rare::{RareEventError, RareEventSettings, estimate_failure_probability};
 use mission_sweep::{
-    Design, GridDesign, Manifest, NoProgress, Progress, RunnerFactory, SampleSpec,
+    Design, GridDesign, Manifest, NoProgress, Progress, RunnerFactory, SampleSpec, SimRunner,
     SimRunnerFactory, SweepSettings, read_sweep, run_sweep,
 };
 
@@ -42,6 +42,23 @@ fn factory(
     o.factory(Mission::load(mission).unwrap()).unwrap()
 }
 
+/// Sample `index` of seed 9 at `p_a` (a replay ignores it) and eps 0.
+fn sample(index: u64, p_a: f64) -> SampleSpec {
+    SampleSpec {
+        index,
+        p_a,
+        eps_s: 0.0,
+        master_seed: 9,
+    }
+}
+
+/// Flies `sample` and returns the link trace's initial state and switches.
+fn flown(runner: &mut SimRunner, sample: &SampleSpec) -> (bool, Vec<f64>) {
+    runner.fly_summary(sample).unwrap();
+    let trace = runner.simulator().last_trace();
+    (trace.initial_on(), trace.switches_s().to_vec())
+}
+
 #[test]
 fn a_replayed_switch_log_is_flown_switch_for_switch() {
     let dir = scratch("replay");
@@ -58,16 +75,9 @@ fn a_replayed_switch_log_is_flown_switch_for_switch() {
     );
     let mut runner = f.build_runner().unwrap();
     for index in 0..3 {
-        let sample = SampleSpec {
-            index,
-            p_a: 0.5,
-            eps_s: 0.0,
-            master_seed: 9,
-        };
-        runner.fly_summary(&sample).unwrap();
-        let trace = runner.simulator().last_trace();
-        assert!(trace.initial_on());
-        assert_eq!(trace.switches_s(), &[5.0, 5.4, 20.0, 20.3]);
+        let (on, switches) = flown(&mut runner, &sample(index, 0.5));
+        assert!(on);
+        assert_eq!(switches, [5.0, 5.4, 20.0, 20.3]);
     }
     let d = f.describe();
     assert_eq!(d["link"]["spec"]["family"], "replay");
@@ -109,14 +119,8 @@ fn a_mission_files_link_is_flown_unless_a_link_file_is_given() {
     );
     let f = SimOptions::default().factory(mission.clone()).unwrap();
     let mut runner = f.build_runner().unwrap();
-    let sample = SampleSpec {
-        index: 0,
-        p_a: 0.5,
-        eps_s: 0.0,
-        master_seed: 9,
-    };
-    runner.fly_summary(&sample).unwrap();
-    assert_eq!(runner.simulator().last_trace().switches_s(), &[7.0, 7.5]);
+    let half = sample(0, 0.5);
+    assert_eq!(flown(&mut runner, &half).1, [7.0, 7.5]);
     let d = f.describe();
     assert_eq!(d["link"]["file"], serde_json::Value::Null);
     assert_eq!(d["link"]["spec"]["family"], "replay");
@@ -127,15 +131,13 @@ fn a_mission_files_link_is_flown_unless_a_link_file_is_given() {
     // A link file flies instead.
     let other = factory(&dir, path.to_str().unwrap(), "family = \"markov\"\n", &[]);
     let mut runner = other.build_runner().unwrap();
-    let always_on = SampleSpec { p_a: 1.0, ..sample };
-    runner.fly_summary(&always_on).unwrap();
-    assert!(runner.simulator().last_trace().switches_s().is_empty());
+    assert!(flown(&mut runner, &sample(0, 1.0)).1.is_empty());
     // Built without the options, the replay is refused, not flown as Markov.
     let unloaded = SimRunnerFactory::new(mission);
     let e = unloaded
         .build_runner()
         .unwrap()
-        .fly_summary(&sample)
+        .fly_summary(&half)
         .unwrap_err();
     assert!(e.to_string().contains("path"), "{e}");
     // A missing log is named with the mission's table.
@@ -166,14 +168,7 @@ fn a_replay_of_several_logs_flies_each_of_them() {
     let mut runner = f.build_runner().unwrap();
     let mut seen = std::collections::BTreeSet::new();
     for index in 0..24 {
-        let sample = SampleSpec {
-            index,
-            p_a: 0.5,
-            eps_s: 0.0,
-            master_seed: 9,
-        };
-        runner.fly_summary(&sample).unwrap();
-        let switches = runner.simulator().last_trace().switches_s().to_vec();
+        let (_, switches) = flown(&mut runner, &sample(index, 0.5));
         assert!(
             switches == [5.0, 6.0] || switches == [30.0, 30.2],
             "{switches:?}"
