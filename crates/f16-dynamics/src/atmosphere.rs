@@ -11,13 +11,16 @@ pub const RHO0_SLUGFT3: f64 = 2.377e-3;
 /// Altitude of the tropopause in the model, ft.
 pub const TROPOPAUSE_FT: f64 = 35_000.0;
 
-/// Mach number and dynamic pressure at a flight condition.
+use crate::real::Real;
+
+/// Mach number and dynamic pressure at a flight condition (of one run, or
+/// of each run of a batch: see [`crate::real`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct AirData {
+pub struct AirData<T = f64> {
     /// Mach number.
-    pub mach: f64,
+    pub mach: T,
     /// Dynamic pressure `qbar = rho vt² / 2`, lbf/ft².
-    pub qbar_psf: f64,
+    pub qbar_psf: T,
 }
 
 /// Air data at true airspeed `vt_ftps` and altitude `alt_ft`.
@@ -25,18 +28,18 @@ pub struct AirData {
 /// No checks: a negative altitude extrapolates the atmosphere below sea
 /// level; see [`crate::Envelope`] for the region where the data is valid.
 #[inline(always)]
-pub fn air_data(vt_ftps: f64, alt_ft: f64) -> AirData {
-    let tfac = 1.0 - 0.703e-5 * alt_ft;
-    let temperature_r = if alt_ft >= TROPOPAUSE_FT {
-        390.0
-    } else {
-        519.0 * tfac
-    };
-    let rho = RHO0_SLUGFT3 * tfac.powf(4.14);
-    let sound_ftps = (1.4 * 1716.3 * temperature_r).sqrt();
+pub fn air_data<T: Real>(vt_ftps: T, alt_ft: T) -> AirData<T> {
+    let tfac = T::splat(1.0) - alt_ft * 0.703e-5;
+    let temperature_r = T::choose(
+        alt_ft.ge(T::splat(TROPOPAUSE_FT)),
+        || T::splat(390.0),
+        || tfac * 519.0,
+    );
+    let rho = tfac.powf(4.14) * RHO0_SLUGFT3;
+    let sound_ftps = (temperature_r * (1.4 * 1716.3)).sqrt();
     AirData {
         mach: vt_ftps / sound_ftps,
-        qbar_psf: 0.5 * rho * vt_ftps * vt_ftps,
+        qbar_psf: rho * 0.5 * vt_ftps * vt_ftps,
     }
 }
 

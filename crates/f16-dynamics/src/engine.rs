@@ -10,29 +10,34 @@
 //! [`thrust_with`] the [`TableSet`] given.
 
 use crate::aero::TableSet;
+use crate::real::Real;
 
 /// Commanded power, percent, for a throttle setting in 0..1 (TGEAR): two
 /// linear segments meeting at throttle 0.77, military power (50 %).
 #[inline(always)]
-pub fn commanded_power(throttle: f64) -> f64 {
-    if throttle <= 0.77 {
-        64.94 * throttle
-    } else {
-        217.38 * throttle - 117.38
-    }
+pub fn commanded_power<T: Real>(throttle: T) -> T {
+    T::choose(
+        throttle.le(T::splat(0.77)),
+        || throttle * 64.94,
+        || throttle * 217.38 - 117.38,
+    )
 }
 
 /// Reciprocal time constant of the engine, 1/s, for a power error `dp`
 /// percent (RTAU): 1 up to 25 %, 0.1 from 50 %, linear between.
 #[inline(always)]
-fn reciprocal_time_constant(dp: f64) -> f64 {
-    if dp <= 25.0 {
-        1.0
-    } else if dp >= 50.0 {
-        0.1
-    } else {
-        1.9 - 0.036 * dp
-    }
+fn reciprocal_time_constant<T: Real>(dp: T) -> T {
+    T::choose(
+        dp.le(T::splat(25.0)),
+        || T::splat(1.0),
+        || {
+            T::choose(
+                dp.ge(T::splat(50.0)),
+                || T::splat(0.1),
+                || T::splat(1.9) - dp * 0.036,
+            )
+        },
+    )
 }
 
 /// Rate of change of the power level, percent/s (PDOT), for the actual power
@@ -42,13 +47,21 @@ fn reciprocal_time_constant(dp: f64) -> f64 {
 /// the afterburner) or 40 % (leaving it); inside the afterburner range the
 /// time constant is 0.2 s.
 #[inline(always)]
-pub fn power_rate(power: f64, commanded: f64) -> f64 {
-    let (target, rate) = match (commanded >= 50.0, power >= 50.0) {
-        (true, true) => (commanded, 5.0),
-        (true, false) => (60.0, reciprocal_time_constant(60.0 - power)),
-        (false, true) => (40.0, 5.0),
-        (false, false) => (commanded, reciprocal_time_constant(commanded - power)),
-    };
+pub fn power_rate<T: Real>(power: T, commanded: T) -> T {
+    // (commanded, power) at or above military: (yes, yes) heads for the
+    // command at rate 5; (yes, no) for 60 % at rtau(60 - power); (no, yes)
+    // for 40 % at rate 5; (no, no) for the command at rtau(command - power).
+    let (afterburner_cmd, afterburner) = (commanded.ge(T::splat(50.0)), power.ge(T::splat(50.0)));
+    let target = T::select(
+        afterburner_cmd,
+        T::select(afterburner, commanded, T::splat(60.0)),
+        T::select(afterburner, T::splat(40.0), commanded),
+    );
+    let rate = T::choose(
+        afterburner,
+        || T::splat(5.0),
+        || reciprocal_time_constant(T::select(afterburner_cmd, T::splat(60.0), commanded) - power),
+    );
     rate * (target - power)
 }
 
@@ -59,41 +72,69 @@ pub fn power_rate(power: f64, commanded: f64) -> f64 {
 /// (0..50 %) or military and maximum (50..100 %). Negative altitudes use
 /// 0.01 ft, as the benchmark does.
 #[inline(always)]
-pub fn thrust(power: f64, alt_ft: f64, mach: f64) -> f64 {
+pub fn thrust<T: Real>(power: T, alt_ft: T, mach: T) -> T {
     thrust_with(TableSet::AeroBench, power, alt_ft, mach)
 }
 
 /// [`thrust`] from the thrust tables of `tables`.
 #[inline(always)]
-pub fn thrust_with(tables: TableSet, power: f64, alt_ft: f64, mach: f64) -> f64 {
+pub fn thrust_with<T: Real>(tables: TableSet, power: T, alt_ft: T, mach: T) -> T {
     let data = tables.data();
-    let alt_ft = if alt_ft < 0.0 { 0.01 } else { alt_ft };
-    let h = 0.0001 * alt_ft;
-    // Saturating casts (NaN -> 0), truncating towards zero as `trunc` would
-    // (without its library call), clamped to the table's cells.
-    #[allow(clippy::cast_possible_truncation)]
-    let i = (h as i32).clamp(0, 4);
-    let dh = h - f64::from(i);
-    let rm = 5.0 * mach;
-    #[allow(clippy::cast_possible_truncation)]
-    let m = (rm as i32).clamp(0, 4);
-    let dm = rm - f64::from(m);
+    let alt_ft = T::select(alt_ft.lt(T::splat(0.0)), T::splat(0.01), alt_ft);
+    let h = alt_ft * 0.0001;
+    // Truncated towards zero (NaN -> 0) and clamped to the table's cells.
+    let i = h.trunc_clamp(0, 4);
+    let dh = h - i;
+    let rm = mach * 5.0;
+    let m = rm.trunc_clamp(0, 4);
+    let dm = rm - m;
     // Both are in 0..=4 after the clamps.
-    #[allow(clippy::cast_sign_loss)]
-    let (i, m) = (i as usize, m as usize);
-    let cdh = 1.0 - dh;
-    let lookup = |table: &[[f64; 6]; 6]| {
-        let s = table[m][i] * cdh + table[m][i + 1] * dh;
-        let t = table[m + 1][i] * cdh + table[m + 1][i + 1] * dh;
-        s + (t - s) * dm
+    let (i0, i1) = (i.to_index(), (i + 1.0).to_index());
+    let (m0, m1) = (m.to_index(), (m + 1.0).to_index());
+    let cell = ThrustCell {
+        m: (m0, m1),
+        i: (i0, i1),
+        dm,
+        dh,
+        cdh: T::splat(1.0) - dh,
     };
-    let military = lookup(data.thrust_mil);
-    if power < 50.0 {
-        let idle = lookup(data.thrust_idle);
-        idle + (military - idle) * power * 0.02
-    } else {
-        let maximum = lookup(data.thrust_max);
-        military + (maximum - military) * (power - 50.0) * 0.02
+    let military = cell.lookup(data.thrust_mil);
+    T::choose(
+        power.lt(T::splat(50.0)),
+        || {
+            let idle = cell.lookup(data.thrust_idle);
+            idle + (military - idle) * power * 0.02
+        },
+        || {
+            let maximum = cell.lookup(data.thrust_max);
+            military + (maximum - military) * (power - 50.0) * 0.02
+        },
+    )
+}
+
+/// The cell of the thrust tables a flight condition lies in.
+#[derive(Clone, Copy)]
+struct ThrustCell<T: Real> {
+    /// Mach rows below and above.
+    m: (T::Index, T::Index),
+    /// Altitude columns below and above.
+    i: (T::Index, T::Index),
+    /// Distance above the lower Mach row, in rows.
+    dm: T,
+    /// Distance above the lower altitude column, in columns.
+    dh: T,
+    /// `1 - dh`.
+    cdh: T,
+}
+
+impl<T: Real> ThrustCell<T> {
+    /// Bilinear interpolation in one thrust table.
+    #[inline(always)]
+    fn lookup(&self, table: &[[f64; 6]; 6]) -> T {
+        let ((m0, m1), (i0, i1)) = (self.m, self.i);
+        let s = T::gather2(table, m0, i0) * self.cdh + T::gather2(table, m0, i1) * self.dh;
+        let t = T::gather2(table, m1, i0) * self.cdh + T::gather2(table, m1, i1) * self.dh;
+        s + (t - s) * self.dm
     }
 }
 

@@ -114,6 +114,7 @@ mod error;
 pub mod linearize;
 pub mod math;
 mod model;
+pub mod real;
 mod state;
 mod trim;
 

@@ -39,7 +39,9 @@
 //! assert!((atan2(1.0, -1.0) - 3.0 * std::f64::consts::FRAC_PI_4).abs() < 1e-15);
 //! ```
 
-use pulp::{Arch, Scalar, Simd, WithSimd};
+use pulp::{Arch, Simd, WithSimd};
+
+use crate::real::{Lanes, Real};
 
 /// `2 / pi`.
 const FRAC_2_PI: f64 = std::f64::consts::FRAC_2_PI;
@@ -74,66 +76,47 @@ const C4: f64 = -2.755_731_435_139_066_3e-7;
 const C5: f64 = 2.087_572_321_298_175e-9;
 const C6: f64 = -1.135_964_755_778_819_5e-11;
 
-/// `(sin x, cos x)` of each lane of `x`, `|x| <= REDUCE_LIMIT`, with the
-/// instructions of `simd` (one lane with [`pulp::Scalar`]): only IEEE-754
-/// `+ - * /`, bit masks and selects, so every lane width gives the same bits.
+/// `(sin x, cos x)` of each lane of `x`, `|x| <= REDUCE_LIMIT`: only
+/// IEEE-754 `+ - * /`, sign-bit masks and selects, so every lane width gives
+/// the same bits ([`crate::real`]).
 #[inline(always)]
-fn reduced_sin_cos<S: Simd>(simd: S, x: S::f64s) -> (S::f64s, S::f64s) {
-    let f = |v: f64| simd.splat_f64s(v);
-    let (add, sub, mul) = (
-        |a, b| simd.add_f64s(a, b),
-        |a, b| simd.sub_f64s(a, b),
-        |a, b| simd.mul_f64s(a, b),
-    );
+fn reduced_sin_cos<T: Real>(x: T) -> (T, T) {
+    let one = T::splat(1.0);
     // `big`'s low mantissa bits hold k = round(x 2/pi) in two's complement.
-    let big = add(mul(x, f(FRAC_2_PI)), f(ROUND_MAGIC));
-    let kf = sub(big, f(ROUND_MAGIC));
+    let big = x * FRAC_2_PI + ROUND_MAGIC;
+    let kf = big - ROUND_MAGIC;
     // `x - k PIO2_1` and `k PIO2_2` are exact; `r + y` is the reduced
     // argument to about 2^-100 relative.
-    let hi = sub(x, mul(kf, f(PIO2_1)));
-    let mid = mul(kf, f(PIO2_2));
-    let r = sub(hi, mid);
-    let y = sub(sub(sub(hi, r), mid), mul(kf, f(PIO2_2T)));
+    let hi = x - kf * PIO2_1;
+    let mid = kf * PIO2_2;
+    let r = hi - mid;
+    let y = hi - r - mid - kf * PIO2_2T;
 
     // fdlibm's kernels on [-pi/4, pi/4]: sin(r) + y cos(r), with
     // cos(r) ~ 1 - z/2 for the tail; `1 - z/2` rounded, plus what that
     // rounding lost, plus the polynomial and the tail's `-r y` (keeps the
     // error below 1 ulp up to pi/4).
-    let z = mul(r, r);
-    let w = mul(z, z);
-    let ps = add(
-        f(S2),
-        mul(
-            z,
-            add(f(S3), mul(z, add(f(S4), mul(z, add(f(S5), mul(z, f(S6))))))),
-        ),
-    );
-    let v = mul(z, r);
-    let half_z = mul(f(0.5), z);
-    let tail_s = add(mul(v, add(f(S1), mul(z, ps))), mul(y, sub(f(1.0), half_z)));
-    let sin = add(r, tail_s);
-    let pc = add(
-        mul(z, add(f(C1), mul(z, add(f(C2), mul(z, f(C3)))))),
-        mul(mul(w, w), add(f(C4), mul(z, add(f(C5), mul(z, f(C6)))))),
-    );
-    let one_minus = sub(f(1.0), half_z);
-    let lost = sub(sub(f(1.0), one_minus), half_z);
-    let cos = add(one_minus, add(lost, sub(mul(z, pc), mul(r, y))));
+    let z = r * r;
+    let w = z * z;
+    let ps = z * (z * (z * (z * S6 + S5) + S4) + S3) + S2;
+    let v = z * r;
+    let half_z = z * 0.5;
+    let tail_s = v * (z * ps + S1) + y * (one - half_z);
+    let sin = r + tail_s;
+    let pc = z * (z * (z * C3 + C2) + C1) + w * w * (z * (z * C6 + C5) + C4);
+    let one_minus = one - half_z;
+    let lost = one - one_minus - half_z;
+    let cos = one_minus + (lost + (z * pc - r * y));
 
     // Quadrant k mod 4: (sin, cos) = (s, c), (c, -s), (-s, -c), (-c, s),
     // as selects and sign flips (a heading's quadrant is not predictable).
-    let k = simd.transmute_u64s_f64s(big);
-    let bit = |v, b: u64| simd.equal_u64s(simd.and_u64s(v, simd.splat_u64s(b)), simd.splat_u64s(b));
-    let odd = bit(k, 1);
-    let sin_neg = bit(k, 2);
-    let cos_neg = bit(simd.add_u64s(k, simd.splat_u64s(1)), 2);
-    let sign = |m| simd.select_f64s(m, f(-0.0), f(0.0));
-    let s = simd.select_f64s(odd, cos, sin);
-    let c = simd.select_f64s(odd, sin, cos);
-    (
-        simd.xor_f64s(s, sign(sin_neg)),
-        simd.xor_f64s(c, sign(cos_neg)),
-    )
+    // Bit 1 of `k + 1` is bit 1 of `k` flipped when bit 0 is set.
+    let odd = big.has_bits(1);
+    let sin_neg = big.has_bits(2);
+    let cos_neg = sin_neg ^ odd;
+    let s = T::select(odd, cos, sin);
+    let c = T::select(odd, sin, cos);
+    (s.flip_sign(sin_neg), c.flip_sign(cos_neg))
 }
 
 /// Whether [`sin_cos`] reduces `x` itself (false for NaN and infinities).
@@ -150,7 +133,22 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if !is_reduced(x) {
         return x.sin_cos();
     }
-    reduced_sin_cos(Scalar::new(), x)
+    reduced_sin_cos(x)
+}
+
+/// [`sin_cos`] of each lane of `x`: one pass of lane-wide instructions
+/// while every lane is in the reduced range, each lane [`sin_cos`] alone
+/// otherwise (rare: a NaN or an angle beyond 8e5 rad).
+#[inline(always)]
+#[must_use]
+pub fn sin_cos_of<T: Real>(x: T) -> (T, T) {
+    if T::all(x.abs().le(T::splat(REDUCE_LIMIT))) {
+        return reduced_sin_cos(x);
+    }
+    (
+        T::from_fn(|i| sin_cos(x.lane(i)).0),
+        T::from_fn(|i| sin_cos(x.lane(i)).1),
+    )
 }
 
 /// [`sin_cos`] of every element of `x`, lane by lane the same bits as
@@ -163,18 +161,11 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 #[inline]
 #[must_use]
 pub fn sin_cos_lanes<const N: usize>(x: &[f64; N]) -> ([f64; N], [f64; N]) {
-    let (mut s, mut c) = Arch::new().dispatch(SinCosLanes { x });
-    if !x.iter().all(|&v| is_reduced(v)) {
-        for i in 0..N {
-            if !is_reduced(x[i]) {
-                (s[i], c[i]) = x[i].sin_cos();
-            }
-        }
-    }
-    (s, c)
+    Arch::new().dispatch(SinCosLanes { x })
 }
 
-/// [`sin_cos_lanes`] as an operation for [`Arch::dispatch`].
+/// [`sin_cos_lanes`] as an operation for [`Arch::dispatch`]: the lanes'
+/// arithmetic compiled for the instruction set `with_simd` is called with.
 struct SinCosLanes<'a, const N: usize> {
     x: &'a [f64; N],
 }
@@ -183,23 +174,18 @@ impl<const N: usize> WithSimd for SinCosLanes<'_, N> {
     type Output = ([f64; N], [f64; N]);
 
     #[inline(always)]
-    fn with_simd<S: Simd>(self, simd: S) -> Self::Output {
+    fn with_simd<S: Simd>(self, _: S) -> Self::Output {
+        // Eight lanes at a time (one AVX-512 register, two AVX2 ones), the
+        // last chunk padded with zeros (harmless arguments).
         let mut s = [0.0; N];
         let mut c = [0.0; N];
-        let (head, tail) = S::as_simd_f64s(self.x);
-        let lanes = S::F64_LANES;
-        for (j, &v) in head.iter().enumerate() {
-            let (sv, cv) = reduced_sin_cos(simd, v);
-            let at = j * lanes;
-            simd.partial_store_f64s(&mut s[at..at + lanes], sv);
-            simd.partial_store_f64s(&mut c[at..at + lanes], cv);
-        }
-        if !tail.is_empty() {
-            // The last lanes padded with zeros (harmless arguments).
-            let (sv, cv) = reduced_sin_cos(simd, simd.partial_load_f64s(tail));
-            let at = N - tail.len();
-            simd.partial_store_f64s(&mut s[at..], sv);
-            simd.partial_store_f64s(&mut c[at..], cv);
+        for (k, chunk) in self.x.chunks(8).enumerate() {
+            let mut lanes = Lanes([0.0; 8]);
+            lanes.0[..chunk.len()].copy_from_slice(chunk);
+            let (sv, cv) = sin_cos_of(lanes);
+            let at = 8 * k;
+            s[at..at + chunk.len()].copy_from_slice(&sv.0[..chunk.len()]);
+            c[at..at + chunk.len()].copy_from_slice(&cv.0[..chunk.len()]);
         }
         (s, c)
     }
@@ -378,16 +364,24 @@ mod tests {
     fn every_instruction_set_gives_the_same_bits() {
         let x: [f64; 11] = std::array::from_fn(|i| (i as f64 - 5.0) * 1.37 + 0.1);
         let bits = |(s, c): ([f64; 11], [f64; 11])| (s.map(f64::to_bits), c.map(f64::to_bits));
-        let want = bits(SinCosLanes { x: &x }.with_simd(Scalar::new()));
+        let want = bits(pulp::Scalar::new().vectorize(SinCosLanes { x: &x }));
         let mut tried = 1;
         #[cfg(any(target_arch = "x86", target_arch = "x86_64"))]
         {
             if let Some(v3) = pulp::x86::V3::try_new() {
-                assert_eq!(bits(SinCosLanes { x: &x }.with_simd(v3)), want, "AVX2");
+                assert_eq!(
+                    bits(Simd::vectorize(v3, SinCosLanes { x: &x })),
+                    want,
+                    "AVX2"
+                );
                 tried += 1;
             }
             if let Some(v4) = pulp::x86::V4::try_new() {
-                assert_eq!(bits(SinCosLanes { x: &x }.with_simd(v4)), want, "AVX-512");
+                assert_eq!(
+                    bits(Simd::vectorize(v4, SinCosLanes { x: &x })),
+                    want,
+                    "AVX-512"
+                );
                 tried += 1;
             }
         }

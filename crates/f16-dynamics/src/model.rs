@@ -6,7 +6,8 @@ use crate::aero::{
 use crate::atmosphere::air_data;
 use crate::engine::{commanded_power, power_rate, thrust_with};
 use crate::error::ParameterError;
-use crate::state::{ControlVector, NUM_STATES, StateTrig, StateVector, idx};
+use crate::real::Real;
+use crate::state::{ControlVector, NUM_CONTROLS, NUM_STATES, StateTrig, StateVector, idx};
 
 /// Degrees per radian as the model's data statements write it (`RTOD`); the
 /// benchmark converts the states' angles with this value, not `180 / pi`.
@@ -89,30 +90,32 @@ impl F16Settings {
 }
 
 /// The state derivative and the accelerometer outputs at one state and
-/// control.
+/// control (of one run, or of each run of a batch: see [`crate::real`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Derivatives {
+pub struct Derivatives<T = f64> {
     /// Time derivative of every state, in the state's units per second.
-    pub xdot: StateVector,
+    pub xdot: [T; NUM_STATES],
     /// Normal load factor `Nz = -az / g - 1`, g: zero in 1 g flight, positive
     /// pulling up.
-    pub nz_g: f64,
+    pub nz_g: T,
     /// Lateral load factor `Ny = ay / g`, g, positive to the right.
-    pub ny_g: f64,
+    pub ny_g: T,
     /// Body-axis normal acceleration at the accelerometer, ft/s² (positive
     /// down): the aerodynamic specific force `qbar S C_Z / m` minus
     /// `x_a * qdot`. Thrust and gravity are not included (benchmark
     /// convention).
-    pub az_ftps2: f64,
+    pub az_ftps2: T,
     /// Body-axis lateral acceleration at the accelerometer, ft/s² (positive
     /// right): `qbar S C_Y / m + x_a * rdot`.
-    pub ay_ftps2: f64,
+    pub ay_ftps2: T,
 }
 
 /// The nonlinear F-16 with validated settings.
 ///
 /// [`F16::derivatives`] is the hot path: plain `f64` on fixed-size arrays,
-/// no allocation, no error value. It evaluates any finite input, including
+/// no allocation, no error value; the same code evaluates a batch of runs
+/// at once over [`crate::real::Lanes`], each lane with the bits of its run
+/// alone. It evaluates any finite input, including
 /// states outside the data's envelope (the tables extrapolate); use
 /// [`crate::Envelope::check`] to find out whether a state is meaningful.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -149,7 +152,11 @@ impl F16 {
 
     /// The state derivative alone (see [`F16::derivatives`]).
     #[inline]
-    pub fn state_derivative(&self, x: &StateVector, u: &ControlVector) -> StateVector {
+    pub fn state_derivative<T: Real>(
+        &self,
+        x: &[T; NUM_STATES],
+        u: &[T; NUM_CONTROLS],
+    ) -> [T; NUM_STATES] {
         self.derivatives(x, u).xdot
     }
 
@@ -161,8 +168,16 @@ impl F16 {
     /// equations use the inertia constants `c1..c9` and the engine's angular
     /// momentum (Stevens & Lewis, eqs. 2.5-x); navigation rotates the body
     /// velocity into north-east-up.
+    ///
+    /// `T` is `f64` for one run, or [`crate::real::Lanes`] for a batch (lane
+    /// `i` of every argument and result being run `i`; see
+    /// [`crate::real`]).
     #[inline]
-    pub fn derivatives(&self, x: &StateVector, u: &ControlVector) -> Derivatives {
+    pub fn derivatives<T: Real>(
+        &self,
+        x: &[T; NUM_STATES],
+        u: &[T; NUM_CONTROLS],
+    ) -> Derivatives<T> {
         self.eval(x, u, &StateTrig::new(x))
     }
 
@@ -182,11 +197,28 @@ impl F16 {
         self.eval(x, u, trig)
     }
 
+    /// [`F16::derivatives_with_trig`] of a batch of runs, lane `i` of
+    /// every argument and of the result being run `i`, with the bits of
+    /// [`F16::derivatives_with_trig`] of that run alone.
+    ///
+    /// Always inlined, so that it compiles to the vector instructions of
+    /// the function that calls it: call it inside one
+    /// [`pulp::Arch::dispatch`] per batch of work (see [`crate::real`]).
+    #[inline(always)]
+    pub fn derivatives_lanes<T: Real>(
+        &self,
+        x: &[T; NUM_STATES],
+        u: &[T; NUM_CONTROLS],
+        trig: &StateTrig<T>,
+    ) -> Derivatives<T> {
+        self.eval(x, u, trig)
+    }
+
     /// Engine thrust, lbf, at power level `power` percent, altitude `alt_ft`
     /// and Mach number `mach`, from the thrust tables of the model's
     /// [`AeroModel::table_set`] (see [`crate::engine::thrust_with`]).
     #[inline(always)]
-    pub fn thrust_lbf(&self, power: f64, alt_ft: f64, mach: f64) -> f64 {
+    pub fn thrust_lbf<T: Real>(&self, power: T, alt_ft: T, mach: T) -> T {
         thrust_with(self.settings.aero.table_set(), power, alt_ft, mach)
     }
 
@@ -201,7 +233,7 @@ impl F16 {
     /// `C_Z += (cbar q / 2V) CZq`, `C_l += (b / 2V)(Clr r + Clp p)`,
     /// `C_m += (cbar q / 2V) Cmq`, `C_n += (b / 2V)(Cnr r + Cnp p)`.
     #[inline(always)]
-    pub fn aero_coefficients(&self, inputs: &AeroInputs) -> aero::Coefficients {
+    pub fn aero_coefficients<T: Real>(&self, inputs: &AeroInputs<T>) -> aero::Coefficients<T> {
         let AeroInputs {
             vt_ftps: vt,
             alpha_deg,
@@ -232,7 +264,7 @@ impl F16 {
                 // the angles first scaled by RTOD: keep that rounding (a
                 // factor `pi / 180` would change the last bits for no
                 // measurable gain).
-                let to_rad = |deg: f64| deg * std::f64::consts::PI / 180.0;
+                let to_rad = |deg: T| deg * std::f64::consts::PI / 180.0;
                 let c = morelli::coefficients(&morelli::MorelliInputs {
                     alpha_rad: to_rad(alpha_deg),
                     beta_rad: to_rad(beta_deg),
@@ -260,9 +292,9 @@ impl F16 {
             mut cn,
         } = c;
         let d = stevens::damping_with(tables, alpha_deg);
-        let half_over_vt = 0.5 / vt;
-        let b2v = SPAN_FT * half_over_vt;
-        let cq = CHORD_FT * q * half_over_vt;
+        let half_over_vt = T::splat(0.5) / vt;
+        let b2v = half_over_vt * SPAN_FT;
+        let cq = q * CHORD_FT * half_over_vt;
         let dxcg = XCG_REF - xcg;
         cx += cq * d[0];
         cy += b2v * (d[1] * r + d[2] * p);
@@ -289,7 +321,12 @@ impl F16 {
     /// would scatter one derivation over helpers and cost inlining on the
     /// hottest path.
     #[inline(always)]
-    fn eval(&self, x: &StateVector, u: &ControlVector, trig: &StateTrig) -> Derivatives {
+    fn eval<T: Real>(
+        &self,
+        x: &[T; NUM_STATES],
+        u: &[T; NUM_CONTROLS],
+        trig: &StateTrig<T>,
+    ) -> Derivatives<T> {
         let vt = x[idx::VT];
         let alpha_deg = x[idx::ALPHA] * RTOD;
         let beta_deg = x[idx::BETA] * RTOD;
@@ -300,8 +337,8 @@ impl F16 {
 
         // `1 / vt` as `2 (0.5 / vt)`: `0.5 / vt` is also the damping terms'
         // factor, one division once inlined.
-        let half_over_vt = 0.5 / vt;
-        let recip_vt = 2.0 * half_over_vt;
+        let half_over_vt = T::splat(0.5) / vt;
+        let recip_vt = half_over_vt * 2.0;
 
         // Air data and engine.
         let ad = air_data(vt, alt);
@@ -349,22 +386,22 @@ impl F16 {
         // Force equations.
         let qs = ad.qbar_psf * WING_AREA_FT2;
         let qsb = qs * SPAN_FT;
-        let rmqs = RECIP_MASS * qs;
-        let g_cth = G_FTPS2 * cth;
+        let rmqs = qs * RECIP_MASS;
+        let g_cth = cth * G_FTPS2;
         let ay_aero = rmqs * cy;
         let az_aero = rmqs * cz;
-        let udot = r * vb - q * wb - G_FTPS2 * sth + RECIP_MASS * (qs * cx + thrust_lbf);
+        let udot = r * vb - q * wb - sth * G_FTPS2 + (qs * cx + thrust_lbf) * RECIP_MASS;
         let vdot = p * wb - r * ub + g_cth * sph + ay_aero;
         let wdot = q * ub - p * vb + g_cth * cph + az_aero;
         let uw2 = ub * ub + wb * wb;
         // One division each for 1/vt, 1/(u^2 + w^2) and 1/cos(theta).
-        let recip_uw2 = 1.0 / uw2;
+        let recip_uw2 = T::splat(1.0) / uw2;
         let vt_dot = (ub * udot + vb * vdot + wb * wdot) * recip_vt;
         let alpha_dot = (ub * wdot - wb * udot) * recip_uw2;
         let beta_dot = (vt * vdot - vb * vt_dot) * cos_beta * recip_uw2;
 
         // Kinematics.
-        let recip_cth = 1.0 / cth;
+        let recip_cth = T::splat(1.0) / cth;
         let q_sph = q * sph;
         let q_sph_r_cph = q_sph + r * cph;
         let phi_dot = p + (sth * recip_cth) * q_sph_r_cph;
@@ -372,9 +409,9 @@ impl F16 {
         let psi_dot = q_sph_r_cph * recip_cth;
 
         // Moments.
-        let p_dot = (C2 * p + C1 * r + C4 * HE) * q + qsb * (C3 * cl + C4 * cn);
-        let q_dot = (C5 * p - C7 * HE) * r + C6 * (r * r - p * p) + qs * CHORD_FT * C7 * cm;
-        let r_dot = (C8 * p - C2 * r + C9 * HE) * q + qsb * (C4 * cl + C9 * cn);
+        let p_dot = (p * C2 + r * C1 + C4 * HE) * q + qsb * (cl * C3 + cn * C4);
+        let q_dot = (p * C5 - C7 * HE) * r + (r * r - p * p) * C6 + qs * CHORD_FT * C7 * cm;
+        let r_dot = (p * C8 - r * C2 + C9 * HE) * q + qsb * (cl * C4 + cn * C9);
 
         // Navigation: body velocity rotated into north, east and up.
         let t1 = sph * cpsi;
@@ -384,7 +421,7 @@ impl F16 {
         let east_dot = ub * (cth * spsi) + vb * (t3 * sth + cph * cpsi) + wb * (t2 * spsi - t1);
         let alt_dot = ub * sth - vb * (sph * cth) - wb * (cph * cth);
 
-        let mut xdot = [0.0; NUM_STATES];
+        let mut xdot = [T::splat(0.0); NUM_STATES];
         xdot[idx::VT] = vt_dot;
         xdot[idx::ALPHA] = alpha_dot;
         xdot[idx::BETA] = beta_dot;
@@ -400,8 +437,8 @@ impl F16 {
         xdot[idx::POWER] = power_dot;
 
         // Accelerometer ahead of the centre of gravity.
-        let az_ftps2 = az_aero - ACCEL_ARM_FT * q_dot;
-        let ay_ftps2 = ay_aero + ACCEL_ARM_FT * r_dot;
+        let az_ftps2 = az_aero - q_dot * ACCEL_ARM_FT;
+        let ay_ftps2 = ay_aero + r_dot * ACCEL_ARM_FT;
         Derivatives {
             xdot,
             nz_g: -az_ftps2 * RECIP_G - 1.0,

@@ -1,6 +1,8 @@
 //! State and control vectors: fixed-size arrays for the hot path and named
 //! structs for everything else.
 
+use crate::real::Real;
+
 /// Number of aircraft states.
 pub const NUM_STATES: usize = 13;
 /// Number of controls.
@@ -80,36 +82,36 @@ pub mod idx {
 /// [`StateTrig::new`] is the only meaningful constructor: a function handed a
 /// `StateTrig` of another state computes with these values as given.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct StateTrig {
+pub struct StateTrig<T = f64> {
     /// `sin(alpha)`.
-    pub sin_alpha: f64,
+    pub sin_alpha: T,
     /// `cos(alpha)`.
-    pub cos_alpha: f64,
+    pub cos_alpha: T,
     /// `sin(beta)`.
-    pub sin_beta: f64,
+    pub sin_beta: T,
     /// `cos(beta)`.
-    pub cos_beta: f64,
+    pub cos_beta: T,
     /// `sin(phi)`.
-    pub sin_phi: f64,
+    pub sin_phi: T,
     /// `cos(phi)`.
-    pub cos_phi: f64,
+    pub cos_phi: T,
     /// `sin(theta)`.
-    pub sin_theta: f64,
+    pub sin_theta: T,
     /// `cos(theta)`.
-    pub cos_theta: f64,
+    pub cos_theta: T,
     /// `sin(psi)`.
-    pub sin_psi: f64,
+    pub sin_psi: T,
     /// `cos(psi)`.
-    pub cos_psi: f64,
+    pub cos_psi: T,
 }
 
-impl StateTrig {
+impl<T: Real> StateTrig<T> {
     /// The sines and cosines of state `x`'s angles, by
     /// [`crate::math::sin_cos`] (within 1 ulp of the correctly rounded
-    /// values, and the same bits on every machine).
-    #[inline]
+    /// values, and the same bits on every machine and lane width).
+    #[inline(always)]
     #[must_use]
-    pub fn new(x: &StateVector) -> Self {
+    pub fn new(x: &[T; NUM_STATES]) -> Self {
         let angles = [
             x[idx::ALPHA],
             x[idx::BETA],
@@ -117,9 +119,10 @@ impl StateTrig {
             x[idx::THETA],
             x[idx::PSI],
         ];
-        // The five angles in one pass of SIMD instructions (the widest the
-        // CPU has, chosen at run time); each lane is `math::sin_cos`'s bits.
-        let (s, c) = crate::math::sin_cos_lanes(&angles);
+        // One run: the five angles in one pass of SIMD instructions (the
+        // widest the CPU has, chosen at run time); a batch: each angle over
+        // the batch's lanes. Either way each value is `math::sin_cos`'s bits.
+        let (s, c) = T::sin_cos_each(angles);
         let [sin_alpha, sin_beta, sin_phi, sin_theta, sin_psi] = s;
         let [cos_alpha, cos_beta, cos_phi, cos_theta, cos_psi] = c;
         Self {

@@ -125,25 +125,26 @@ impl std::str::FromStr for AeroModel {
 }
 
 /// What the aerodynamic coefficients depend on: airspeed, flow angles and
-/// surface deflections in degrees (the tables' units), body rates in rad/s.
+/// surface deflections in degrees (the tables' units), body rates in rad/s
+/// (of one run, or of each run of a batch: see [`crate::real`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct AeroInputs {
+pub struct AeroInputs<T = f64> {
     /// True airspeed, ft/s.
-    pub vt_ftps: f64,
+    pub vt_ftps: T,
     /// Angle of attack, deg.
-    pub alpha_deg: f64,
+    pub alpha_deg: T,
     /// Sideslip, deg (positive with the wind in the right ear).
-    pub beta_deg: f64,
+    pub beta_deg: T,
     /// Body roll rate, rad/s (positive right wing down).
-    pub p_radps: f64,
+    pub p_radps: T,
     /// Body pitch rate, rad/s (positive nose up).
-    pub q_radps: f64,
+    pub q_radps: T,
     /// Body yaw rate, rad/s (positive nose right).
-    pub r_radps: f64,
+    pub r_radps: T,
     /// Elevator, deg (positive trailing edge down).
-    pub elevator_deg: f64,
+    pub elevator_deg: T,
     /// Aileron, deg (positive rolls left).
-    pub aileron_deg: f64,
+    pub aileron_deg: T,
     /// Rudder, deg (positive trailing edge left).
-    pub rudder_deg: f64,
+    pub rudder_deg: T,
 }

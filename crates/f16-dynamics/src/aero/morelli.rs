@@ -9,6 +9,7 @@
 //! there `a0..s9`; each array below lists one group in order.
 
 use super::stevens::Coefficients;
+use crate::real::Real;
 
 // Morelli (1998), CX0(alpha, de): a0..a6.
 const A: [f64; 7] = [
@@ -139,34 +140,46 @@ const S: [f64; 6] = [
 
 /// Geometry and flight condition the Morelli model needs besides the angles.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct MorelliInputs {
+pub struct MorelliInputs<T = f64> {
     /// Angle of attack, rad.
-    pub alpha_rad: f64,
+    pub alpha_rad: T,
     /// Sideslip, rad.
-    pub beta_rad: f64,
+    pub beta_rad: T,
     /// Elevator, rad.
-    pub elevator_rad: f64,
+    pub elevator_rad: T,
     /// Aileron, rad.
-    pub aileron_rad: f64,
+    pub aileron_rad: T,
     /// Rudder, rad.
-    pub rudder_rad: f64,
+    pub rudder_rad: T,
     /// Body roll rate, rad/s.
-    pub p_radps: f64,
+    pub p_radps: T,
     /// Body pitch rate, rad/s.
-    pub q_radps: f64,
+    pub q_radps: T,
     /// Body yaw rate, rad/s.
-    pub r_radps: f64,
+    pub r_radps: T,
     /// True airspeed, ft/s.
-    pub vt_ftps: f64,
+    pub vt_ftps: T,
     /// Centre of gravity, fraction of the mean aerodynamic chord.
     pub xcg: f64,
 }
 
+/// `c[0] + c[1] x + c[2] x^2 + ...`, summed from the constant up, the
+/// powers `x, x^2, ...` given (Morelli's one-variable polynomials).
+#[inline(always)]
+fn series<T: Real>(c: &[f64], powers: &[T; 5]) -> T {
+    let mut sum = powers[0] * c[1] + c[0];
+    for (k, &ck) in c.iter().enumerate().skip(2) {
+        sum += powers[k - 1] * ck;
+    }
+    sum
+}
+
 /// Total force and moment coefficients of the Morelli model, including its
 /// own rate derivatives and the centre-of-gravity transfer of `C_m` and `C_n`
-/// from the reference `xcg = 0.35`.
+/// from the reference `xcg = 0.35` (of one run, or of each run of a batch:
+/// see [`crate::real`]).
 #[inline(always)]
-pub fn coefficients(input: &MorelliInputs) -> Coefficients {
+pub fn coefficients<T: Real>(input: &MorelliInputs<T>) -> Coefficients<T> {
     let MorelliInputs {
         alpha_rad: al,
         beta_rad: be,
@@ -176,7 +189,7 @@ pub fn coefficients(input: &MorelliInputs) -> Coefficients {
         ..
     } = *input;
     // One division for the three non-dimensional rates.
-    let half_over_v = 0.5 / input.vt_ftps;
+    let half_over_v = T::splat(0.5) / input.vt_ftps;
     let phat = input.p_radps * super::SPAN_FT * half_over_v;
     let qhat = input.q_radps * super::CHORD_FT * half_over_v;
     let rhat = input.r_radps * super::SPAN_FT * half_over_v;
@@ -185,66 +198,67 @@ pub fn coefficients(input: &MorelliInputs) -> Coefficients {
     let al3 = al2 * al;
     let al4 = al3 * al;
     let al5 = al4 * al;
+    let alpha = [al, al2, al3, al4, al5];
     let be2 = be * be;
     let be3 = be2 * be;
     let de2 = de * de;
     let de3 = de2 * de;
 
-    let cx0 = A[0] + A[1] * al + A[2] * de2 + A[3] * de + A[4] * al * de + A[5] * al2 + A[6] * al3;
-    let cxq = B[0] + B[1] * al + B[2] * al2 + B[3] * al3 + B[4] * al4;
-    let cy0 = C[0] * be + C[1] * da + C[2] * dr;
-    let cyp = D[0] + D[1] * al + D[2] * al2 + D[3] * al3;
-    let cyr = E[0] + E[1] * al + E[2] * al2 + E[3] * al3;
-    let cz0 = (F[0] + F[1] * al + F[2] * al2 + F[3] * al3 + F[4] * al4) * (1.0 - be2) + F[5] * de;
-    let czq = G[0] + G[1] * al + G[2] * al2 + G[3] * al3 + G[4] * al4;
-    let cl0 = H[0] * be
-        + H[1] * al * be
-        + H[2] * al2 * be
-        + H[3] * be2
-        + H[4] * al * be2
-        + H[5] * al3 * be
-        + H[6] * al4 * be
-        + H[7] * al2 * be2;
-    let clp = I[0] + I[1] * al + I[2] * al2 + I[3] * al3;
-    let clr = J[0] + J[1] * al + J[2] * al2 + J[3] * al3 + J[4] * al4;
+    let cx0 = al * A[1] + A[0] + de2 * A[2] + de * A[3] + al * A[4] * de + al2 * A[5] + al3 * A[6];
+    let cxq = series(&B, &alpha);
+    let cy0 = be * C[0] + da * C[1] + dr * C[2];
+    let cyp = series(&D, &alpha);
+    let cyr = series(&E, &alpha);
+    let cz0 = series(&F[..5], &alpha) * (T::splat(1.0) - be2) + de * F[5];
+    let czq = series(&G, &alpha);
+    let cl0 = be * H[0]
+        + al * H[1] * be
+        + al2 * H[2] * be
+        + be2 * H[3]
+        + al * H[4] * be2
+        + al3 * H[5] * be
+        + al4 * H[6] * be
+        + al2 * H[7] * be2;
+    let clp = series(&I, &alpha);
+    let clr = series(&J, &alpha);
     let clda =
-        K[0] + K[1] * al + K[2] * be + K[3] * al2 + K[4] * al * be + K[5] * al2 * be + K[6] * al3;
-    let cldr = L[0]
-        + L[1] * al
-        + L[2] * be
-        + L[3] * al * be
-        + L[4] * al2 * be
-        + L[5] * al3 * be
-        + L[6] * be2;
-    let cm0 = M[0]
-        + M[1] * al
-        + M[2] * de
-        + M[3] * al * de
-        + M[4] * de2
-        + M[5] * al2 * de
-        + M[6] * de3
-        + M[7] * al * de2;
-    let cmq = N[0] + N[1] * al + N[2] * al2 + N[3] * al3 + N[4] * al4 + N[5] * al5;
-    let cn0 = O[0] * be
-        + O[1] * al * be
-        + O[2] * be2
-        + O[3] * al * be2
-        + O[4] * al2 * be
-        + O[5] * al2 * be2
-        + O[6] * al3 * be;
-    let cnp = P[0] + P[1] * al + P[2] * al2 + P[3] * al3 + P[4] * al4;
-    let cnr = Q[0] + Q[1] * al + Q[2] * al2;
-    let cnda = R[0]
-        + R[1] * al
-        + R[2] * be
-        + R[3] * al * be
-        + R[4] * al2 * be
-        + R[5] * al3 * be
-        + R[6] * al2
-        + R[7] * al3
-        + R[8] * be3
-        + R[9] * al * be3;
-    let cndr = S[0] + S[1] * al + S[2] * be + S[3] * al * be + S[4] * al2 * be + S[5] * al2;
+        al * K[1] + K[0] + be * K[2] + al2 * K[3] + al * K[4] * be + al2 * K[5] * be + al3 * K[6];
+    let cldr = al * L[1]
+        + L[0]
+        + be * L[2]
+        + al * L[3] * be
+        + al2 * L[4] * be
+        + al3 * L[5] * be
+        + be2 * L[6];
+    let cm0 = al * M[1]
+        + M[0]
+        + de * M[2]
+        + al * M[3] * de
+        + de2 * M[4]
+        + al2 * M[5] * de
+        + de3 * M[6]
+        + al * M[7] * de2;
+    let cmq = series(&N, &alpha);
+    let cn0 = be * O[0]
+        + al * O[1] * be
+        + be2 * O[2]
+        + al * O[3] * be2
+        + al2 * O[4] * be
+        + al2 * O[5] * be2
+        + al3 * O[6] * be;
+    let cnp = series(&P, &alpha);
+    let cnr = series(&Q, &alpha);
+    let cnda = al * R[1]
+        + R[0]
+        + be * R[2]
+        + al * R[3] * be
+        + al2 * R[4] * be
+        + al3 * R[5] * be
+        + al2 * R[6]
+        + al3 * R[7]
+        + be3 * R[8]
+        + al * R[9] * be3;
+    let cndr = al * S[1] + S[0] + be * S[2] + al * S[3] * be + al2 * S[4] * be + al2 * S[5];
 
     let dxcg = super::XCG_REF - input.xcg;
     let cx = cx0 + cxq * qhat;

@@ -12,32 +12,32 @@
 
 use super::TableSet;
 use super::tables::StevensData;
+use crate::real::Real;
 
 /// A point on a uniformly spaced breakpoint axis: the two bracketing table
 /// indices and the distance from the first, in breakpoint units.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct Cell {
+pub(crate) struct Cell<T: Real> {
     /// Index of the breakpoint at or below the point (towards zero).
-    near: usize,
+    near: T::Index,
     /// Index of the neighbouring breakpoint on the far side of the point.
-    far: usize,
+    far: T::Index,
     /// `|s - near|` in breakpoint units (above 1 when extrapolating).
-    frac: f64,
+    frac: T,
 }
 
 /// Sign of `x` as -1, 0 or 1 (0 for a NaN, so that indices stay in range).
 #[inline(always)]
-fn sign(x: f64) -> i32 {
-    if x > 0.0 {
-        1
-    } else if x < 0.0 {
-        -1
-    } else {
-        0
-    }
+fn sign<T: Real>(x: T) -> T {
+    let zero = T::splat(0.0);
+    T::select(
+        x.gt(zero),
+        T::splat(1.0),
+        T::select(x.lt(zero), T::splat(-1.0), zero),
+    )
 }
 
-impl Cell {
+impl<T: Real> Cell<T> {
     /// Locates `s` (a coordinate in breakpoint units, such as `alpha_deg / 5`)
     /// on an axis whose lower cell index, truncated towards zero, is clamped to
     /// `k_min..=k_max`; `offset` is the array index of coordinate 0.
@@ -46,81 +46,83 @@ impl Cell {
     /// `k_max + 1 + offset < len`, so both indices are always in range, even
     /// for a NaN or infinite `s`.
     #[inline(always)]
-    fn locate(s: f64, k_min: i32, k_max: i32, offset: i32) -> Self {
-        // `as` truncates towards zero (as `trunc` would, without its library
-        // call on baseline x86-64) and saturates (NaN -> 0); the clamp keeps
-        // the index in range.
-        #[allow(clippy::cast_possible_truncation)]
-        let k = (s as i32).clamp(k_min, k_max);
-        let d = s - f64::from(k);
+    fn locate(s: T, k_min: i32, k_max: i32, offset: i32) -> Self {
+        // Truncated towards zero (NaN -> 0), then clamped into range.
+        let k = s.trunc_clamp(k_min, k_max);
+        let d = s - k;
         let l = k + sign(d);
-        // Both sums are non-negative by the caller's guarantee.
-        #[allow(clippy::cast_sign_loss)]
+        let offset = f64::from(offset);
         Self {
-            near: (k + offset) as usize,
-            far: (l + offset) as usize,
+            near: (k + offset).to_index(),
+            far: (l + offset).to_index(),
             frac: d.abs(),
         }
     }
 
     /// Alpha axis: -10..45 deg in 5 deg steps (12 breakpoints).
     #[inline(always)]
-    pub(crate) fn alpha(alpha_deg: f64) -> Self {
-        Self::locate(0.2 * alpha_deg, -1, 8, 2)
+    pub(crate) fn alpha(alpha_deg: T) -> Self {
+        Self::locate(alpha_deg * 0.2, -1, 8, 2)
     }
 
     /// Elevator axis: -24..24 deg in 12 deg steps (5 breakpoints).
     #[inline(always)]
-    fn elevator(elevator_deg: f64) -> Self {
+    fn elevator(elevator_deg: T) -> Self {
         Self::locate(elevator_deg / 12.0, -1, 1, 2)
     }
 
     /// |beta| axis of the rolling and yawing moment: 0..30 deg in 5 deg steps.
     #[inline(always)]
-    fn abs_beta(beta_deg: f64) -> Self {
-        Self::locate(0.2 * beta_deg.abs(), 1, 5, 0)
+    fn abs_beta(beta_deg: T) -> Self {
+        Self::locate(beta_deg.abs() * 0.2, 1, 5, 0)
     }
 
     /// Beta axis of the control derivatives: -30..30 deg in 10 deg steps.
     #[inline(always)]
-    fn beta(beta_deg: f64) -> Self {
-        Self::locate(0.1 * beta_deg, -2, 2, 3)
+    fn beta(beta_deg: T) -> Self {
+        Self::locate(beta_deg * 0.1, -2, 2, 3)
     }
 }
 
 /// Linear interpolation in a one-dimensional table.
 #[inline(always)]
-fn interp1(table: &[f64; 12], a: Cell) -> f64 {
-    let t = table[a.near];
-    t + a.frac * (table[a.far] - t)
+fn interp1<T: Real>(table: &[f64; 12], a: Cell<T>) -> T {
+    let t = T::gather(table, a.near);
+    t + a.frac * (T::gather(table, a.far) - t)
 }
 
 /// Bilinear interpolation in a table whose rows follow the second axis `b`
 /// and whose columns follow alpha (`a`).
 #[inline(always)]
-fn interp2<const R: usize>(table: &[[f64; 12]; R], a: Cell, b: Cell) -> f64 {
-    let near_row = &table[b.near];
-    let far_row = &table[b.far];
-    let v = near_row[a.near] + a.frac * (near_row[a.far] - near_row[a.near]);
-    let w = far_row[a.near] + a.frac * (far_row[a.far] - far_row[a.near]);
+fn interp2<T: Real, const R: usize>(table: &[[f64; 12]; R], a: Cell<T>, b: Cell<T>) -> T {
+    let v = interp_row(table, b.near, a);
+    let w = interp_row(table, b.far, a);
     v + (w - v) * b.frac
 }
 
-/// Body-axis force and moment coefficients before the rate (damping) terms.
+/// Linear interpolation along alpha (`a`) in row `row` of a table.
+#[inline(always)]
+fn interp_row<T: Real, const R: usize>(table: &[[f64; 12]; R], row: T::Index, a: Cell<T>) -> T {
+    let near = T::gather2(table, row, a.near);
+    near + a.frac * (T::gather2(table, row, a.far) - near)
+}
+
+/// Body-axis force and moment coefficients before the rate (damping) terms
+/// (of one run, or of each run of a batch: see [`crate::real`]).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Coefficients {
+pub struct Coefficients<T = f64> {
     /// Axial force coefficient `C_X` (positive forward).
-    pub cx: f64,
+    pub cx: T,
     /// Side force coefficient `C_Y` (positive right).
-    pub cy: f64,
+    pub cy: T,
     /// Normal force coefficient `C_Z` (positive down).
-    pub cz: f64,
+    pub cz: T,
     /// Rolling moment coefficient `C_l`.
-    pub cl: f64,
+    pub cl: T,
     /// Pitching moment coefficient `C_m`.
-    pub cm: f64,
+    pub cm: T,
     /// Yawing moment coefficient `C_n`.
-    pub cn: f64,
+    pub cn: T,
 }
 
 /// Static and control coefficients of the Stevens & Lewis tables, as
@@ -130,13 +132,13 @@ pub struct Coefficients {
 /// surface deflections. The aileron and rudder enter as `aileron_deg / 20`
 /// and `rudder_deg / 30`.
 #[inline(always)]
-pub fn coefficients(
-    alpha_deg: f64,
-    beta_deg: f64,
-    elevator_deg: f64,
-    aileron_deg: f64,
-    rudder_deg: f64,
-) -> Coefficients {
+pub fn coefficients<T: Real>(
+    alpha_deg: T,
+    beta_deg: T,
+    elevator_deg: T,
+    aileron_deg: T,
+    rudder_deg: T,
+) -> Coefficients<T> {
     coefficients_of(
         TableSet::AeroBench.data(),
         alpha_deg,
@@ -149,14 +151,14 @@ pub fn coefficients(
 
 /// [`coefficients`] from the table set `tables`.
 #[inline(always)]
-pub fn coefficients_with(
+pub fn coefficients_with<T: Real>(
     tables: TableSet,
-    alpha_deg: f64,
-    beta_deg: f64,
-    elevator_deg: f64,
-    aileron_deg: f64,
-    rudder_deg: f64,
-) -> Coefficients {
+    alpha_deg: T,
+    beta_deg: T,
+    elevator_deg: T,
+    aileron_deg: T,
+    rudder_deg: T,
+) -> Coefficients<T> {
     coefficients_of(
         tables.data(),
         alpha_deg,
@@ -169,29 +171,30 @@ pub fn coefficients_with(
 
 /// The body of [`coefficients_with`], on the data itself.
 #[inline(always)]
-fn coefficients_of(
+fn coefficients_of<T: Real>(
     t: &StevensData,
-    alpha_deg: f64,
-    beta_deg: f64,
-    elevator_deg: f64,
-    aileron_deg: f64,
-    rudder_deg: f64,
-) -> Coefficients {
+    alpha_deg: T,
+    beta_deg: T,
+    elevator_deg: T,
+    aileron_deg: T,
+    rudder_deg: T,
+) -> Coefficients<T> {
     let a = Cell::alpha(alpha_deg);
     let el = Cell::elevator(elevator_deg);
     let abs_b = Cell::abs_beta(beta_deg);
     let b = Cell::beta(beta_deg);
-    let sign_beta = f64::from(sign(beta_deg));
+    let sign_beta = sign(beta_deg);
     let dail = aileron_deg / 20.0;
     let drdr = rudder_deg / 30.0;
 
     let cx = interp2(t.cx, a, el);
     // Stevens & Lewis, function CY.
-    let cy = -0.02 * beta_deg + 0.021 * dail + 0.086 * drdr;
+    let cy = beta_deg * -0.02 + dail * 0.021 + drdr * 0.086;
     // Stevens & Lewis, function CZ (57.3 deg/rad in the book and AeroBench,
     // 180 / 3.14159265 in NASA's file).
     let beta_ratio = beta_deg / t.cz_beta_deg_per_rad;
-    let cz = interp1(t.cz, a) * (1.0 - beta_ratio * beta_ratio) - 0.19 * (elevator_deg / 25.0);
+    let cz =
+        interp1(t.cz, a) * (T::splat(1.0) - beta_ratio * beta_ratio) - elevator_deg / 25.0 * 0.19;
     let cl = interp2(t.cl, a, abs_b) * sign_beta
         + interp2(t.dlda, a, b) * dail
         + interp2(t.dldr, a, b) * drdr;
@@ -214,16 +217,17 @@ fn coefficients_of(
 /// Cmq, Cnr, Cnp]` (per radian of the non-dimensional rates `q cbar / 2V`,
 /// `p b / 2V`, `r b / 2V`).
 #[inline(always)]
-pub fn damping(alpha_deg: f64) -> [f64; 9] {
+pub fn damping<T: Real>(alpha_deg: T) -> [T; 9] {
     damping_with(TableSet::AeroBench, alpha_deg)
 }
 
 /// [`damping`] from the table set `tables`.
 #[inline(always)]
-pub fn damping_with(tables: TableSet, alpha_deg: f64) -> [f64; 9] {
+pub fn damping_with<T: Real>(tables: TableSet, alpha_deg: T) -> [T; 9] {
     let a = Cell::alpha(alpha_deg);
-    let mut d = [0.0; 9];
-    for (value, row) in d.iter_mut().zip(tables.data().damp.iter()) {
+    let rows = &tables.data().damp;
+    let mut d = [T::splat(0.0); 9];
+    for (value, row) in d.iter_mut().zip(rows.iter()) {
         *value = interp1(row, a);
     }
     d

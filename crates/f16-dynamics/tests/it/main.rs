@@ -3,6 +3,7 @@
 //! each module is a group of tests, run alone with `cargo test -p f16-dynamics --test it MODULE`.
 
 mod golden;
+mod lanes;
 mod linearize;
 mod nasa_check_cases;
 mod trim;
