@@ -31,7 +31,8 @@
 //! gains fly as designed; see `test_data/README.md`). There is no
 //! anti-windup.
 
-use f16_dynamics::{ControlVector, Derivatives, F16, StateVector, idx};
+use f16_dynamics::real::Real;
+use f16_dynamics::{ControlVector, Derivatives, F16, NUM_CONTROLS, NUM_STATES, StateVector, idx};
 
 /// Number of controller (integrator) states.
 pub const NUM_INTEGRATORS: usize = 3;
@@ -54,31 +55,32 @@ pub mod cl_idx {
         ["int_e_nz", "int_e_ps", "int_e_nyr"];
 }
 
-/// The references the autopilot sends to the inner loop.
+/// The references the autopilot sends to the inner loop (of one run, or of
+/// each run of a batch: see [`f16_dynamics::real`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct References {
+pub struct References<T = f64> {
     /// Normal load factor command `Nz_ref`, g (0 in 1 g flight).
-    pub nz_g: f64,
+    pub nz_g: T,
     /// Stability-axis roll-rate command `ps_ref`, rad/s.
-    pub ps_radps: f64,
+    pub ps_radps: T,
     /// Command for `Ny + r`, (g + rad/s); the benchmark always sends 0.
-    pub ny_r: f64,
+    pub ny_r: T,
     /// Throttle reference, a change from the equilibrium throttle (the
     /// applied throttle is `throttle + u_eq,throttle`, then saturated).
-    pub throttle: f64,
+    pub throttle: T,
 }
 
-impl References {
+impl<T: Copy> References<T> {
     /// As the array `[Nz_ref, ps_ref, Ny_r_ref, throttle]` (the benchmark's
     /// `u_ref`).
     #[must_use]
-    pub const fn to_array(&self) -> [f64; 4] {
+    pub const fn to_array(&self) -> [T; 4] {
         [self.nz_g, self.ps_radps, self.ny_r, self.throttle]
     }
 
     /// From the array `[Nz_ref, ps_ref, Ny_r_ref, throttle]`.
     #[must_use]
-    pub const fn from_array(a: [f64; 4]) -> Self {
+    pub const fn from_array(a: [T; 4]) -> Self {
         Self {
             nz_g: a[0],
             ps_radps: a[1],
@@ -197,9 +199,9 @@ impl Default for ControlLimits {
 
 /// `min(max(v, lo), hi)` written as the benchmark's `max(min(v, hi), lo)`
 /// (identical for `lo <= hi`, kept for bit-faithfulness with NaN inputs).
-#[inline]
-fn clip(v: f64, [lo, hi]: [f64; 2]) -> f64 {
-    v.min(hi).max(lo)
+#[inline(always)]
+fn clip<T: Real>(v: T, [lo, hi]: [f64; 2]) -> T {
+    v.min(T::splat(hi)).max(T::splat(lo))
 }
 
 /// The LQR inner loop: gains, equilibrium and limits.
@@ -246,14 +248,17 @@ impl LowLevelController {
     /// `integrators` and references `refs` (see the module docs). Simulators
     /// that locate saturation switches as events use it with their own
     /// saturation modes; [`LowLevelController::control`] clips it.
-    #[inline]
+    ///
+    /// `T` is `f64` for one run or [`f16_dynamics::real::Lanes`] for a
+    /// batch, each lane with the bits of its run alone.
+    #[inline(always)]
     #[must_use]
-    pub fn unsaturated_control(
+    pub fn unsaturated_control<T: Real>(
         &self,
-        x: &StateVector,
-        integrators: &[f64; NUM_INTEGRATORS],
-        refs: &References,
-    ) -> ControlVector {
+        x: &[T; NUM_STATES],
+        integrators: &[T; NUM_INTEGRATORS],
+        refs: &References<T>,
+    ) -> [T; NUM_CONTROLS] {
         let eq = &self.equilibrium;
         let k = &self.gains;
         let d_alpha = x[idx::ALPHA] - eq.x[idx::ALPHA];
@@ -265,28 +270,28 @@ impl LowLevelController {
             integrators[1],
             integrators[2],
         ];
-        let dot3 = |g: &[f64; 3], v: &[f64; 3]| g[0] * v[0] + g[1] * v[1] + g[2] * v[2];
-        let dot5 = |g: &[f64; 5], v: &[f64; 5]| {
-            g[0] * v[0] + g[1] * v[1] + g[2] * v[2] + g[3] * v[3] + g[4] * v[4]
+        let dot3 = |g: &[f64; 3], v: &[T; 3]| v[0] * g[0] + v[1] * g[1] + v[2] * g[2];
+        let dot5 = |g: &[f64; 5], v: &[T; 5]| {
+            v[0] * g[0] + v[1] * g[1] + v[2] * g[2] + v[3] * g[3] + v[4] * g[4]
         };
         [
             refs.throttle + eq.u[0],
-            eq.u[1] - dot3(&k.k_long, &long),
-            eq.u[2] - dot5(&k.k_lat[0], &lat),
-            eq.u[3] - dot5(&k.k_lat[1], &lat),
+            T::splat(eq.u[1]) - dot3(&k.k_long, &long),
+            T::splat(eq.u[2]) - dot5(&k.k_lat[0], &lat),
+            T::splat(eq.u[3]) - dot5(&k.k_lat[1], &lat),
         ]
     }
 
     /// The saturated control for aircraft state `x`, integrator states
     /// `integrators` and references `refs`.
-    #[inline]
+    #[inline(always)]
     #[must_use]
-    pub fn control(
+    pub fn control<T: Real>(
         &self,
-        x: &StateVector,
-        integrators: &[f64; NUM_INTEGRATORS],
-        refs: &References,
-    ) -> ControlVector {
+        x: &[T; NUM_STATES],
+        integrators: &[T; NUM_INTEGRATORS],
+        refs: &References<T>,
+    ) -> [T; NUM_CONTROLS] {
         let [throttle, elevator, aileron, rudder] = self.unsaturated_control(x, integrators, refs);
         let lim = &self.limits;
         [
@@ -299,11 +304,12 @@ impl LowLevelController {
 
     /// The controller's measured outputs `(ps, Ny + r)` at aircraft state `x`
     /// from the model outputs `d` (see the module docs for `ps`).
-    #[inline]
+    #[inline(always)]
     #[must_use]
-    pub fn measured_ps_nyr(&self, x: &StateVector, d: &Derivatives) -> (f64, f64) {
+    pub fn measured_ps_nyr<T: Real>(&self, x: &[T; NUM_STATES], d: &Derivatives<T>) -> (T, T) {
         let d_alpha = x[idx::ALPHA] - self.equilibrium.x[idx::ALPHA];
-        let ps = x[idx::P] * d_alpha.cos() + x[idx::R] * d_alpha.sin();
+        // The platform's `cos` and `sin`, lane by lane (the benchmark's).
+        let ps = x[idx::P] * d_alpha.map(f64::cos) + x[idx::R] * d_alpha.map(f64::sin);
         (ps, d.ny_g + x[idx::R])
     }
 

@@ -137,6 +137,10 @@ pub trait Real:
         Self::select(mask, a, b)
     }
 
+    /// [`f64::min`] lane by lane (the other operand where one is NaN).
+    fn min(self, other: Self) -> Self;
+    /// [`f64::max`] lane by lane (the other operand where one is NaN).
+    fn max(self, other: Self) -> Self;
     /// `|self|` (the sign bit cleared).
     fn abs(self) -> Self;
     /// The correctly rounded square root.
@@ -230,6 +234,14 @@ impl Real for f64 {
     #[inline(always)]
     fn choose(mask: bool, then: impl FnOnce() -> Self, other: impl FnOnce() -> Self) -> Self {
         if mask { then() } else { other() }
+    }
+    #[inline(always)]
+    fn min(self, other: Self) -> Self {
+        f64::min(self, other)
+    }
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        f64::max(self, other)
     }
     #[inline(always)]
     fn abs(self) -> Self {
@@ -464,6 +476,14 @@ impl<const N: usize> Real for Lanes<N> {
         any != 0
     }
     #[inline(always)]
+    fn min(self, other: Self) -> Self {
+        Self(each!(N, 0.0, |i| self.0[i].min(other.0[i])))
+    }
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        Self(each!(N, 0.0, |i| self.0[i].max(other.0[i])))
+    }
+    #[inline(always)]
     fn abs(self) -> Self {
         self.map_bits(|_, b| b & !(1 << 63))
     }
@@ -530,6 +550,7 @@ mod tests {
         let c = (a * b - 1.5) / (b.abs() + 0.25);
         let d = T::select(a.lt(b) | c.ge(T::splat(0.0)), c.sqrt(), -c);
         let e = T::choose(a.le(T::splat(0.0)), || d * 2.0, || d + a.powf(1.7));
+        let e = e.min(T::splat(40.0)).max(b);
         e.flip_sign(b.is_sign_negative() ^ a.gt(T::splat(3.0))) + a.trunc_clamp(-2, 5)
     }
 

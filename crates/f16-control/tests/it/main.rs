@@ -4,5 +4,6 @@
 
 mod gains;
 mod golden;
+mod lanes;
 mod margins;
 mod riccati;
