@@ -10,7 +10,9 @@
 
 use std::f64::consts::PI;
 
-use f16_dynamics::{StateTrig, StateVector, idx};
+use f16_dynamics::math::atan2_of;
+use f16_dynamics::real::Real;
+use f16_dynamics::{NUM_STATES, StateTrig, StateVector, idx};
 
 use crate::lowlevel::References;
 
@@ -143,17 +145,30 @@ impl Default for WaypointAutopilotSettings {
 #[inline]
 #[must_use]
 pub fn wrap_to_pi(a: f64) -> f64 {
+    wrap_to_pi_of(a)
+}
+
+/// [`wrap_to_pi`] of each lane (of one run, or of each run of a batch:
+/// see [`f16_dynamics::real`]).
+#[inline(always)]
+#[must_use]
+pub fn wrap_to_pi_of<T: Real>(a: T) -> T {
     const TAU: f64 = 2.0 * PI;
+    let zero = T::splat(0.0);
     // `a.rem_euclid(TAU)` without its `fmod` call on `(-TAU, TAU)`, where
     // `a % TAU == a` exactly: the same bits, `-0.0` included.
-    let r = if (0.0..TAU).contains(&a) {
-        a
-    } else if a > -TAU && a < 0.0 {
-        a + TAU
-    } else {
-        a.rem_euclid(TAU)
-    };
-    if r > PI { r - TAU } else { r }
+    let r = T::choose(
+        a.ge(zero) & a.lt(T::splat(TAU)),
+        || a,
+        || {
+            T::choose(
+                a.gt(T::splat(-TAU)) & a.lt(zero),
+                || a + TAU,
+                || a.map(|v| v.rem_euclid(TAU)),
+            )
+        },
+    );
+    T::select(r.gt(T::splat(PI)), r - TAU, r)
 }
 
 /// Degrees to radians as `deg * (pi / 180)`.
@@ -185,14 +200,14 @@ pub fn flight_path_angle_with_trig(trig: &StateTrig) -> f64 {
 /// `flight_path_angle(x).sin()` is). `trig` = [`StateTrig::new`]`(x)`.
 #[inline]
 #[must_use]
-pub fn sin_flight_path_angle(trig: &StateTrig) -> f64 {
+pub fn sin_flight_path_angle<T: Real>(trig: &StateTrig<T>) -> T {
     let z = sin_flight_path_angle_arg(trig);
-    if z.abs() <= 1.0 { z } else { f64::NAN }
+    T::select(z.abs().le(T::splat(1.0)), z, T::splat(f64::NAN))
 }
 
 /// The argument of the `asin` of [`flight_path_angle`].
 #[inline(always)]
-fn sin_flight_path_angle_arg(t: &StateTrig) -> f64 {
+fn sin_flight_path_angle_arg<T: Real>(t: &StateTrig<T>) -> T {
     (t.cos_alpha * t.sin_theta - t.sin_alpha * t.cos_theta * t.cos_phi) * t.cos_beta
         - t.cos_theta * t.sin_phi * t.sin_beta
 }
@@ -277,46 +292,197 @@ impl WaypointAutopilot {
         self.done_time_s
     }
 
-    fn throttle(&self, x: &StateVector) -> f64 {
-        let s = &self.settings;
-        (s.throttle_gain * (s.airspeed_ftps - x[idx::VT])).clamp(0.0, 1.0)
-    }
-
-    /// `Nz` command of the altitude loop (before the turn term).
-    #[inline(always)]
-    fn nz_altitude(&self, x: &StateVector, trig: &StateTrig, alt_cmd_ft: f64) -> f64 {
-        let s = &self.settings;
-        let h_dot = x[idx::VT] * sin_flight_path_angle(trig);
-        s.altitude_gain * (alt_cmd_ft - x[idx::ALT]) - s.climb_rate_gain * h_dot
-    }
-
-    fn clip_nz(&self, nz: f64) -> f64 {
-        let [lo, hi] = self.settings.nz_limits_g;
-        nz.min(hi).max(lo)
+    /// The waypoint this autopilot flies to now, or that its task is done.
+    #[must_use]
+    pub fn target(&self) -> WaypointTarget {
+        // `waypoints` is never empty (see `new`).
+        let last_alt_ft = self.waypoints.last().map_or(0.0, |w| w.alt_ft);
+        match self.waypoints.get(self.target) {
+            Some(w) => WaypointTarget {
+                east_ft: w.east_ft,
+                north_ft: w.north_ft,
+                alt_ft: w.alt_ft,
+                done: false,
+            },
+            None => WaypointTarget {
+                east_ft: 0.0,
+                north_ft: 0.0,
+                alt_ft: last_alt_ft,
+                done: true,
+            },
+        }
     }
 
     /// The heading command (rad) to waypoint `w`:
     /// `psi_cmd = wrap(pi/2 - atan2(d_north, d_east))`.
     #[must_use]
     pub fn heading_command_rad(w: &Waypoint, x: &StateVector) -> f64 {
-        let de = w.east_ft - x[idx::EAST];
-        let dn = w.north_ft - x[idx::NORTH];
-        wrap_to_pi(PI / 2.0 - f16_dynamics::math::atan2(dn, de))
+        heading_command_rad_of(w.east_ft, w.north_ft, x)
     }
 
     /// The bank command (rad) that tracks heading `psi_cmd`.
     #[must_use]
     pub fn bank_command_rad(&self, x: &StateVector, psi_cmd: f64) -> f64 {
-        let s = &self.settings;
-        let max = deg2rad(s.max_bank_deg);
-        let phi = s.heading_gain * wrap_to_pi(psi_cmd - wrap_to_pi(x[idx::PSI]))
-            - s.yaw_rate_gain * x[idx::R];
-        phi.min(max).max(-max)
+        self.settings.bank_command_rad(x, psi_cmd)
+    }
+}
+
+/// What [`WaypointAutopilotSettings::references`] flies to: a waypoint, or
+/// (where `done` holds) wings level at the last waypoint's altitude
+/// `alt_ft` (of one run, or of each run of a batch: see
+/// [`f16_dynamics::real`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WaypointTarget<T: Real = f64> {
+    /// East position of the waypoint, ft (unused where `done`).
+    pub east_ft: T,
+    /// North position of the waypoint, ft (unused where `done`).
+    pub north_ft: T,
+    /// Altitude of the waypoint, or the last one's where `done`, ft.
+    pub alt_ft: T,
+    /// Where the task is done.
+    pub done: T::Mask,
+}
+
+impl<T: Real> WaypointTarget<T> {
+    /// The targets of a batch's runs, lane `i` from `runs(i)`.
+    #[inline(always)]
+    pub fn from_runs(mut runs: impl FnMut(usize) -> WaypointTarget) -> Self {
+        let mut t = [WaypointTarget::default(); 16];
+        assert!(T::LANES <= t.len(), "at most 16 lanes");
+        for (i, ti) in t.iter_mut().enumerate().take(T::LANES) {
+            *ti = runs(i);
+        }
+        Self {
+            east_ft: T::from_fn(|i| t[i].east_ft),
+            north_ft: T::from_fn(|i| t[i].north_ft),
+            alt_ft: T::from_fn(|i| t[i].alt_ft),
+            done: T::mask_from_fn(|i| t[i].done),
+        }
+    }
+}
+
+impl Default for WaypointTarget {
+    fn default() -> Self {
+        Self {
+            east_ft: 0.0,
+            north_ft: 0.0,
+            alt_ft: 0.0,
+            done: false,
+        }
+    }
+}
+
+/// [`WaypointAutopilot::heading_command_rad`] to the waypoint at
+/// `(east_ft, north_ft)`, lane by lane.
+#[inline(always)]
+fn heading_command_rad_of<T: Real>(east_ft: T, north_ft: T, x: &[T; NUM_STATES]) -> T {
+    let de = east_ft - x[idx::EAST];
+    let dn = north_ft - x[idx::NORTH];
+    wrap_to_pi_of(T::splat(PI / 2.0) - atan2_of(dn, de))
+}
+
+/// `v.clamp(lo, hi)` lane by lane ([`f64::clamp`]: NaN stays NaN).
+#[inline(always)]
+fn clamp<T: Real>(v: T, lo: f64, hi: f64) -> T {
+    let v = T::select(v.lt(T::splat(lo)), T::splat(lo), v);
+    T::select(v.gt(T::splat(hi)), T::splat(hi), v)
+}
+
+/// The benchmark's waypoint law, written once for one run or a batch
+/// (`T` as in [`f16_dynamics::real`]): [`WaypointAutopilot`] flies it for
+/// its current [`WaypointAutopilot::target`].
+impl WaypointAutopilotSettings {
+    /// The throttle reference: airspeed error times the gain, in `[0, 1]`.
+    #[inline(always)]
+    fn throttle<T: Real>(&self, x: &[T; NUM_STATES]) -> T {
+        clamp(
+            (T::splat(self.airspeed_ftps) - x[idx::VT]) * self.throttle_gain,
+            0.0,
+            1.0,
+        )
     }
 
-    fn roll_rate_command(&self, x: &StateVector, phi_cmd: f64) -> f64 {
-        let s = &self.settings;
-        s.roll_gain * (phi_cmd - x[idx::PHI]) - s.roll_rate_gain * x[idx::P]
+    /// `Nz` command of the altitude loop (before the turn term).
+    #[inline(always)]
+    fn nz_altitude<T: Real>(&self, x: &[T; NUM_STATES], trig: &StateTrig<T>, alt_cmd_ft: T) -> T {
+        let h_dot = x[idx::VT] * sin_flight_path_angle(trig);
+        (alt_cmd_ft - x[idx::ALT]) * self.altitude_gain - h_dot * self.climb_rate_gain
+    }
+
+    /// `Nz` within its limits.
+    #[inline(always)]
+    fn clip_nz<T: Real>(&self, nz: T) -> T {
+        let [lo, hi] = self.nz_limits_g;
+        nz.min(T::splat(hi)).max(T::splat(lo))
+    }
+
+    /// The bank command (rad) that tracks heading `psi_cmd`.
+    #[inline(always)]
+    fn bank_command_rad<T: Real>(&self, x: &[T; NUM_STATES], psi_cmd: T) -> T {
+        let max = deg2rad(self.max_bank_deg);
+        let phi = wrap_to_pi_of(psi_cmd - wrap_to_pi_of(x[idx::PSI])) * self.heading_gain
+            - x[idx::R] * self.yaw_rate_gain;
+        phi.min(T::splat(max)).max(T::splat(-max))
+    }
+
+    /// The roll-rate command (rad/s) that tracks bank `phi_cmd`.
+    #[inline(always)]
+    fn roll_rate_command<T: Real>(&self, x: &[T; NUM_STATES], phi_cmd: T) -> T {
+        (phi_cmd - x[idx::PHI]) * self.roll_gain - x[idx::P] * self.roll_rate_gain
+    }
+
+    /// The inner-loop references towards `target` at state `x`, whose
+    /// sines and cosines are `trig` (= [`StateTrig::new`]`(x)`).
+    #[inline(always)]
+    #[must_use]
+    pub fn references<T: Real>(
+        &self,
+        target: &WaypointTarget<T>,
+        x: &[T; NUM_STATES],
+        trig: &StateTrig<T>,
+    ) -> References<T> {
+        let zero = T::splat(0.0);
+        let throttle = self.throttle(x);
+        // Done: wings level, hold the last waypoint's altitude.
+        let done = || References {
+            nz_g: self.clip_nz(self.nz_altitude(x, trig, target.alt_ft)),
+            ps_radps: self.roll_rate_command(x, zero),
+            ny_r: zero,
+            throttle,
+        };
+        if T::all(target.done) {
+            return done();
+        }
+        let psi_cmd = heading_command_rad_of(target.east_ft, target.north_ft, x);
+        let phi_cmd = self.bank_command_rad(x, psi_cmd);
+        let phi = x[idx::PHI];
+        let nz_alt = self.nz_altitude(x, trig, target.alt_ft);
+        // Level-turn load factor 1/cos(phi) - 1 (exactly 0 wings level).
+        let nz_roll = T::select(phi.abs().le(zero), zero, T::splat(1.0) / trig.cos_phi - 1.0);
+        let climbing = (target.alt_ft - x[idx::ALT]).gt(zero);
+        let sum = nz_alt + nz_roll;
+        // At or above the target in a bank: no negative g.
+        let nz = T::select(
+            climbing | phi.abs().lt(T::splat(deg2rad(self.no_negative_g_bank_deg))),
+            sum,
+            sum.max(zero),
+        );
+        let flying = References {
+            nz_g: self.clip_nz(nz),
+            ps_radps: self.roll_rate_command(x, phi_cmd),
+            ny_r: zero,
+            throttle,
+        };
+        if !T::any(target.done) {
+            return flying;
+        }
+        let d = done();
+        References {
+            nz_g: T::select(target.done, d.nz_g, flying.nz_g),
+            ps_radps: T::select(target.done, d.ps_radps, flying.ps_radps),
+            ny_r: zero,
+            throttle,
+        }
     }
 }
 
@@ -324,40 +490,7 @@ impl WaypointAutopilot {
     /// The body of [`Autopilot::references`].
     #[inline(always)]
     fn references_impl(&self, x: &StateVector, trig: &StateTrig) -> References {
-        let throttle = self.throttle(x);
-        let Some(w) = self.waypoints.get(self.target) else {
-            // Done: wings level, hold the last waypoint's altitude.
-            let last_alt = self.waypoints.last().map_or(x[idx::ALT], |w| w.alt_ft);
-            return References {
-                nz_g: self.clip_nz(self.nz_altitude(x, trig, last_alt)),
-                ps_radps: self.roll_rate_command(x, 0.0),
-                ny_r: 0.0,
-                throttle,
-            };
-        };
-        let phi_cmd = self.bank_command_rad(x, Self::heading_command_rad(w, x));
-        let phi = x[idx::PHI];
-        let nz_alt = self.nz_altitude(x, trig, w.alt_ft);
-        // Level-turn load factor 1/cos(phi) - 1 (exactly 0 wings level).
-        #[allow(clippy::float_cmp, reason = "the benchmark tests phi == 0 exactly")]
-        let nz_roll = if phi == 0.0 {
-            0.0
-        } else {
-            1.0 / trig.cos_phi - 1.0
-        };
-        let climbing = w.alt_ft - x[idx::ALT] > 0.0;
-        let nz = if climbing || phi.abs() < deg2rad(self.settings.no_negative_g_bank_deg) {
-            nz_alt + nz_roll
-        } else {
-            // At or above the target in a bank: no negative g.
-            (nz_alt + nz_roll).max(0.0)
-        };
-        References {
-            nz_g: self.clip_nz(nz),
-            ps_radps: self.roll_rate_command(x, phi_cmd),
-            ny_r: 0.0,
-            throttle,
-        }
+        self.settings.references(&self.target(), x, trig)
     }
 }
 

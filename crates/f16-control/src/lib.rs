@@ -45,6 +45,7 @@ pub mod riccati;
 
 pub use autopilot::{
     Autopilot, AutopilotError, Waypoint, WaypointAutopilot, WaypointAutopilotSettings,
+    WaypointTarget,
 };
 pub use design::{Design, DesignError, DesignSettings, LqrWeights, design};
 pub use error::{ControlError, Result};

@@ -218,20 +218,19 @@ const PI_LO: f64 = 1.224_646_799_147_353_2e-16;
 /// `atan(num / den)` for `0 <= num <= den`, as a rounded value and a
 /// small correction.
 #[inline(always)]
-fn atan_unit(num: f64, den: f64) -> (f64, f64) {
+fn atan_unit<T: Real>(num: T, den: T) -> (T, T) {
     let t = num / den;
-    let reduce = t > REDUCE_ABOVE;
+    let reduce = t.gt(T::splat(REDUCE_ABOVE));
     // `num - den` is exact here (Sterbenz: num > den / 2).
-    let u = if reduce { (num - den) / (num + den) } else { t };
+    let u = T::choose(reduce, || (num - den) / (num + den), || t);
     let z = u * u;
-    let p = (((P0 * z + P1) * z + P2) * z + P3) * z + P4;
+    let p = (((z * P0 + P1) * z + P2) * z + P3) * z + P4;
     let q = ((((z + Q0) * z + Q1) * z + Q2) * z + Q3) * z + Q4;
     let a = u + u * (z * p / q);
-    if reduce {
-        (PIO4_HI, a + PIO4_LO)
-    } else {
-        (0.0, a)
-    }
+    (
+        T::select(reduce, T::splat(PIO4_HI), T::splat(0.0)),
+        T::select(reduce, a + PIO4_LO, a),
+    )
 }
 
 /// The four-quadrant arctangent of `y / x`, rad in `[-pi, pi]`, within
@@ -239,27 +238,48 @@ fn atan_unit(num: f64, den: f64) -> (f64, f64) {
 #[inline(always)]
 #[must_use]
 pub fn atan2(y: f64, x: f64) -> f64 {
-    let (ax, ay) = (x.abs(), y.abs());
-    // Zeros, infinities and NaN: the standard library's conventions.
-    if !(ax.is_finite() && ay.is_finite()) || (ax == 0.0 && ay == 0.0) {
+    if is_atan2_special(y, x) {
         return y.atan2(x);
     }
-    let swap = ay > ax;
-    let (base, a) = if swap {
-        atan_unit(ax, ay)
-    } else {
-        atan_unit(ay, ax)
-    };
-    // Octant then quadrant, adding the big constants last.
-    let mut v = if swap {
-        (PIO2_HI - base) + (PIO2_LO - a)
-    } else {
-        base + a
-    };
-    if x.is_sign_negative() {
-        v = (PI_HI - v) + PI_LO;
+    atan2_finite(y, x)
+}
+
+/// [`atan2`] of each lane: the lanes' arithmetic at once while every lane
+/// is finite and not `(0, 0)`, each lane [`atan2`] alone otherwise.
+#[inline(always)]
+#[must_use]
+pub fn atan2_of<T: Real>(y: T, x: T) -> T {
+    let (ax, ay) = (x.abs(), y.abs());
+    let zero = T::splat(0.0);
+    let special = !(ax.is_finite() & ay.is_finite()) | (ax.le(zero) & ay.le(zero));
+    if T::any(special) {
+        return T::from_fn(|i| atan2(y.lane(i), x.lane(i)));
     }
-    if y.is_sign_negative() { -v } else { v }
+    atan2_finite(y, x)
+}
+
+/// Zeros, infinities and NaN, which take the standard library's
+/// conventions.
+#[inline(always)]
+fn is_atan2_special(y: f64, x: f64) -> bool {
+    let (ax, ay) = (x.abs(), y.abs());
+    !(ax.is_finite() && ay.is_finite()) || (ax == 0.0 && ay == 0.0)
+}
+
+/// [`atan2`] of finite arguments, not both zero.
+#[inline(always)]
+fn atan2_finite<T: Real>(y: T, x: T) -> T {
+    let (ax, ay) = (x.abs(), y.abs());
+    let swap = ay.gt(ax);
+    let (base, a) = atan_unit(T::select(swap, ax, ay), T::select(swap, ay, ax));
+    // Octant then quadrant, adding the big constants last.
+    let v = T::select(
+        swap,
+        (T::splat(PIO2_HI) - base) + (T::splat(PIO2_LO) - a),
+        base + a,
+    );
+    let v = T::select(x.is_sign_negative(), (T::splat(PI_HI) - v) + PI_LO, v);
+    v.flip_sign(y.is_sign_negative())
 }
 
 #[cfg(test)]
@@ -340,6 +360,27 @@ mod tests {
             let eight: [f64; 8] = std::array::from_fn(|i| x[i + 5]);
             let (s, c) = sin_cos_lanes(&eight);
             check_lanes((&s, &c), &eight);
+        }
+
+        #[test]
+        fn atan2_lanes_give_the_bits_of_one_at_a_time(
+            y in proptest::array::uniform8(-1e6f64..1e6),
+            x in proptest::array::uniform8(-1e6f64..1e6),
+            special in 0usize..10,
+        ) {
+            let (mut y, mut x) = (y, x);
+            // Now and then one lane of zeros, an infinity or a NaN.
+            if special < 8 {
+                (y[special], x[special]) = [(0.0, -0.0), (f64::INFINITY, 1.0), (f64::NAN, 2.0)][special % 3];
+            }
+            let many = atan2_of(Lanes(y), Lanes(x));
+            for i in 0..8 {
+                let one = atan2(y[i], x[i]);
+                prop_assert!(
+                    many.0[i].to_bits() == one.to_bits() || (many.0[i].is_nan() && one.is_nan()),
+                    "lane {i}: atan2({}, {}) = {} alone, {} in lanes", y[i], x[i], one, many.0[i]
+                );
+            }
         }
 
         #[test]

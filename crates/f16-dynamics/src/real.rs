@@ -109,6 +109,8 @@ pub trait Real:
         Self::from_fn(|i| f(self.lane(i)))
     }
 
+    /// The mask holding in lane `i` where `f(i)`.
+    fn mask_from_fn(f: impl FnMut(usize) -> bool) -> Self::Mask;
     /// `self < other`.
     fn lt(self, other: Self) -> Self::Mask;
     /// `self <= other`.
@@ -201,6 +203,10 @@ impl Real for f64 {
     }
     #[inline(always)]
     fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
+        f(0)
+    }
+    #[inline(always)]
+    fn mask_from_fn(mut f: impl FnMut(usize) -> bool) -> bool {
         f(0)
     }
     #[inline(always)]
@@ -435,6 +441,10 @@ impl<const N: usize> Real for Lanes<N> {
     #[inline(always)]
     fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
         Self(each!(N, 0.0, |i| f(i)))
+    }
+    #[inline(always)]
+    fn mask_from_fn(mut f: impl FnMut(usize) -> bool) -> LaneMask<N> {
+        LaneMask(each!(N, 0, |i| full(f(i))))
     }
     #[inline(always)]
     fn lt(self, other: Self) -> LaneMask<N> {

@@ -1,10 +1,15 @@
-//! The inner loop over a batch of runs ([`f16_dynamics::real::Lanes`])
-//! gives, lane by lane, the bits of each run alone: the unsaturated law,
-//! its saturation and the measured outputs.
+//! The inner loop and the waypoint autopilot over a batch of runs
+//! ([`f16_dynamics::real::Lanes`]) give, lane by lane, the bits of each run
+//! alone: the unsaturated law, its saturation, the measured outputs and the
+//! references.
 
-use f16_control::{LowLevelController, References};
+use f16_control::autopilot::Autopilot;
+use f16_control::{
+    LowLevelController, References, Waypoint, WaypointAutopilot, WaypointAutopilotSettings,
+    WaypointTarget,
+};
 use f16_dynamics::real::{Lanes, Real};
-use f16_dynamics::{AeroModel, F16, NUM_STATES};
+use f16_dynamics::{AeroModel, F16, NUM_STATES, StateTrig};
 use proptest::prelude::*;
 
 /// Bits of a value, every NaN as one NaN (which NaN is not specified).
@@ -62,5 +67,69 @@ proptest! {
             let (ps1, nyr1) = llc.measured_ps_nyr(&xs[i], &d1);
             prop_assert_eq!((key(ps.lane(i)), key(nyr.lane(i))), (key(ps1), key(nyr1)));
         }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// The waypoint law over a batch: each lane its own target (some done)
+    /// and state, headings in every quadrant and beyond one turn.
+    #[test]
+    fn the_waypoint_law_gives_each_runs_bits(
+        xs in proptest::collection::vec(proptest::array::uniform13(-1.0f64..1.0), 8),
+        targets in proptest::collection::vec(
+            (-2e4f64..2e4, -2e4f64..2e4, 0.0f64..8000.0, 0u8..4), 8),
+    ) {
+        let settings = WaypointAutopilotSettings::default();
+        let xs: Vec<[f64; NUM_STATES]> = xs
+            .iter()
+            .map(|x| {
+                let mut x = x.map(|v| v * 2.0);
+                x[0] = 550.0 + 100.0 * x[0];
+                x[5] *= 6.0; // psi beyond +-2 pi
+                x[9] *= 1e4;
+                x[10] *= 1e4;
+                x[11] = 4000.0 + 2000.0 * x[11];
+                if x[4] > 1.5 {
+                    x[3] = 0.0; // exactly wings level now and then
+                }
+                x
+            })
+            .collect();
+        let one: Vec<WaypointTarget> = targets
+            .iter()
+            .map(|&(e, n, h, d)| WaypointTarget { east_ft: e, north_ft: n, alt_ft: h, done: d == 0 })
+            .collect();
+        let xl: [Lanes<8>; NUM_STATES] = std::array::from_fn(|k| Lanes::from_fn(|i| xs[i][k]));
+        let tl = WaypointTarget::<Lanes<8>>::from_runs(|i| one[i]);
+        let many = settings.references(&tl, &xl, &StateTrig::new(&xl));
+        for i in 0..8 {
+            let want = settings.references(&one[i], &xs[i], &StateTrig::new(&xs[i]));
+            let got = References::from_array(many.to_array().map(|v| v.lane(i)));
+            prop_assert_eq!(got.to_array().map(key), want.to_array().map(key), "lane {}", i);
+        }
+    }
+}
+
+/// [`WaypointAutopilot`]'s references are the law's at its current target,
+/// flying and done.
+#[test]
+fn the_autopilot_flies_the_law_at_its_target() {
+    let waypoints = vec![Waypoint::new(-5000.0, 7500.0, 3800.0)];
+    let mut ap = WaypointAutopilot::new(waypoints, WaypointAutopilotSettings::default()).unwrap();
+    let x = [
+        540.0, 0.05, 0.01, 0.3, 0.04, 1.0, 0.1, 0.02, -0.01, 200.0, -300.0, 3500.0, 30.0,
+    ];
+    let trig = StateTrig::new(&x);
+    for done in [false, true] {
+        let target = ap.target();
+        assert_eq!(target.done, done);
+        let law = ap.settings().references(&target, &x, &trig);
+        assert_eq!(
+            ap.references(&x).to_array().map(key),
+            law.to_array().map(key)
+        );
+        ap.set_target(1, 10.0);
     }
 }
