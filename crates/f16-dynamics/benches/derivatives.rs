@@ -50,6 +50,16 @@ fn runs() -> [([f64; NUM_STATES], [f64; NUM_CONTROLS]); 8] {
     })
 }
 
+/// The states and controls of [`runs`] in `N` lanes (lane `i` is run
+/// `i mod 8`).
+fn batch<const N: usize>() -> ([Lanes<N>; NUM_STATES], [Lanes<N>; NUM_CONTROLS]) {
+    let runs = runs();
+    (
+        std::array::from_fn(|k| Lanes(std::array::from_fn(|i| runs[i % 8].0[k]))),
+        std::array::from_fn(|k| Lanes(std::array::from_fn(|i| runs[i % 8].1[k]))),
+    )
+}
+
 /// `evals` run-evaluations as batches of `N` lanes (rounded up to whole
 /// batches), compiled for the instruction set it is dispatched to, and the
 /// time they took.
@@ -63,11 +73,7 @@ impl<const N: usize> WithSimd for Batches<N> {
 
     #[inline(always)]
     fn with_simd<S: Simd>(self, _: S) -> Duration {
-        let runs = runs();
-        let x: [Lanes<N>; NUM_STATES] =
-            std::array::from_fn(|k| Lanes(std::array::from_fn(|i| runs[i % 8].0[k])));
-        let u: [Lanes<N>; NUM_CONTROLS] =
-            std::array::from_fn(|k| Lanes(std::array::from_fn(|i| runs[i % 8].1[k])));
+        let (x, u) = batch::<N>();
         let start = Instant::now();
         for _ in 0..self.evals.div_ceil(N as u64) {
             let x = black_box(&x);
@@ -132,11 +138,7 @@ impl<const N: usize> WithSimd for Parts<N> {
 
     #[inline(always)]
     fn with_simd<S: Simd>(self, _: S) -> Duration {
-        let runs = runs();
-        let x: [Lanes<N>; NUM_STATES] =
-            std::array::from_fn(|k| Lanes(std::array::from_fn(|i| runs[i % 8].0[k])));
-        let u: [Lanes<N>; NUM_CONTROLS] =
-            std::array::from_fn(|k| Lanes(std::array::from_fn(|i| runs[i % 8].1[k])));
+        let (x, u) = batch::<N>();
         let model = F16::with_aero(AeroModel::Morelli);
         let start = Instant::now();
         for _ in 0..self.evals.div_ceil(N as u64) {
