@@ -346,28 +346,12 @@ pub struct WaypointTarget<T: Real = f64> {
 impl<T: Real> WaypointTarget<T> {
     /// The targets of a batch's runs, lane `i` from `runs(i)`.
     #[inline(always)]
-    pub fn from_runs(mut runs: impl FnMut(usize) -> WaypointTarget) -> Self {
-        let mut t = [WaypointTarget::default(); 16];
-        assert!(T::LANES <= t.len(), "at most 16 lanes");
-        for (i, ti) in t.iter_mut().enumerate().take(T::LANES) {
-            *ti = runs(i);
-        }
+    pub fn from_runs(runs: impl Fn(usize) -> WaypointTarget) -> Self {
         Self {
-            east_ft: T::from_fn(|i| t[i].east_ft),
-            north_ft: T::from_fn(|i| t[i].north_ft),
-            alt_ft: T::from_fn(|i| t[i].alt_ft),
-            done: T::mask_from_fn(|i| t[i].done),
-        }
-    }
-}
-
-impl Default for WaypointTarget {
-    fn default() -> Self {
-        Self {
-            east_ft: 0.0,
-            north_ft: 0.0,
-            alt_ft: 0.0,
-            done: false,
+            east_ft: T::from_fn(|i| runs(i).east_ft),
+            north_ft: T::from_fn(|i| runs(i).north_ft),
+            alt_ft: T::from_fn(|i| runs(i).alt_ft),
+            done: T::mask_from_fn(|i| runs(i).done),
         }
     }
 }
