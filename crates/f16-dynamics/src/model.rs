@@ -110,6 +110,26 @@ pub struct Derivatives<T = f64> {
     pub ay_ftps2: T,
 }
 
+impl<T: Real> Derivatives<T> {
+    /// Lane `i`'s derivatives (of a batch's; the value itself for one
+    /// run).
+    #[inline(always)]
+    #[must_use]
+    pub fn lane(&self, i: usize) -> Derivatives {
+        let mut xdot = [0.0; NUM_STATES];
+        for (k, xk) in xdot.iter_mut().enumerate() {
+            *xk = self.xdot[k].lane(i);
+        }
+        Derivatives {
+            xdot,
+            nz_g: self.nz_g.lane(i),
+            ny_g: self.ny_g.lane(i),
+            az_ftps2: self.az_ftps2.lane(i),
+            ay_ftps2: self.ay_ftps2.lane(i),
+        }
+    }
+}
+
 /// The nonlinear F-16 with validated settings.
 ///
 /// [`F16::derivatives`] is the hot path: plain `f64` on fixed-size arrays,

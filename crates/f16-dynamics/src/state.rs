@@ -138,6 +138,25 @@ impl<T: Real> StateTrig<T> {
             cos_psi,
         }
     }
+
+    /// Lane `i`'s sines and cosines (of a batch's; the value itself for
+    /// one run).
+    #[inline(always)]
+    #[must_use]
+    pub fn lane(&self, i: usize) -> StateTrig {
+        StateTrig {
+            sin_alpha: self.sin_alpha.lane(i),
+            cos_alpha: self.cos_alpha.lane(i),
+            sin_beta: self.sin_beta.lane(i),
+            cos_beta: self.cos_beta.lane(i),
+            sin_phi: self.sin_phi.lane(i),
+            cos_phi: self.cos_phi.lane(i),
+            sin_theta: self.sin_theta.lane(i),
+            cos_theta: self.cos_theta.lane(i),
+            sin_psi: self.sin_psi.lane(i),
+            cos_psi: self.cos_psi.lane(i),
+        }
+    }
 }
 
 /// The aircraft state with named fields (the same values as a

@@ -7,11 +7,18 @@
 //! - `fly/paper-s1-remote-pilot`: `paper-s1` in the paper's configuration at
 //!   `P_A = 0.9`, `eps = 0.05` (sample index cycling through the link
 //!   traces);
-//! - `fly/paper-s1-remote-autopilot`: the same with the remote autopilot.
+//! - `fly/paper-s1-remote-autopilot`: the same with the remote autopilot;
+//! - `batch/alone` and `batch/lanes`: 64 `paper-s1` samples of the paper's
+//!   configuration (`P_A` 0.9, `eps` 0.05 s) flown one at a time
+//!   (`Simulator::fly_link`) and side by side (`Simulator::fly_batch`), the
+//!   same link traces (elements: samples).
 
+use std::ops::ControlFlow;
+
+use commlink::{LinkTrace, MarkovLink, StartState};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use mission_sim::Mission;
-use mission_sim::{Autonomy, SimSettings, Simulator};
+use mission_sim::{Autonomy, BatchRun, SimSettings, Simulator};
 
 fn fly(c: &mut Criterion) {
     let mut group = c.benchmark_group("fly");
@@ -43,5 +50,48 @@ fn fly(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, fly);
+fn batch(c: &mut Criterion) {
+    const SAMPLES: u64 = 64;
+    let mut group = c.benchmark_group("batch");
+    group.throughput(Throughput::Elements(SAMPLES));
+    group.sample_size(10);
+    let m = Mission::paper_s1();
+    let mut sim = Simulator::new(&m, m.default_settings()).unwrap();
+    let rates = sim.settings().link_family.with_availability(0.9).unwrap();
+    let link = MarkovLink::new(rates, StartState::On);
+    group.bench_function("alone", |b| {
+        b.iter(|| {
+            for i in 0..SAMPLES {
+                sim.fly_link(&link, 0.05, 0.05, 1, i, None).unwrap();
+            }
+        });
+    });
+    let traces: Vec<LinkTrace> = (0..SAMPLES)
+        .map(|i| {
+            let mut trace = LinkTrace::default();
+            sim.sample_trace(&link, 1, i, &mut trace).unwrap();
+            trace
+        })
+        .collect();
+    let runs: Vec<BatchRun<'_>> = traces
+        .iter()
+        .zip(0..)
+        .map(|(trace, i)| BatchRun {
+            trace,
+            eps_up_s: 0.05,
+            eps_down_s: 0.05,
+            master_seed: 1,
+            sample_index: i,
+        })
+        .collect();
+    group.bench_function("lanes", |b| {
+        b.iter(|| {
+            sim.fly_batch(&runs, None, |_, _, _| ControlFlow::Continue(()))
+                .unwrap();
+        });
+    });
+    group.finish();
+}
+
+criterion_group!(benches, fly, batch);
 criterion_main!(benches);

@@ -151,33 +151,7 @@ pub fn rk4_step<const N: usize, F>(
 where
     F: FnMut(f64, &[f64; N], &mut [f64; N]),
 {
-    let mut k2 = [0.0; N];
-    let mut k3 = [0.0; N];
-    let mut k4 = [0.0; N];
-    let y2 = axpy(y, h, &[(0.5, f0)]);
-    f(t + 0.5 * h, &y2, &mut k2);
-    let y3 = axpy(y, h, &[(0.5, &k2)]);
-    f(t + 0.5 * h, &y3, &mut k3);
-    let y4 = axpy(y, h, &[(1.0, &k3)]);
-    f(t + h, &y4, &mut k4);
-    let y1 = axpy(
-        y,
-        h,
-        &[
-            (1.0 / 6.0, f0),
-            (1.0 / 3.0, &k2),
-            (1.0 / 3.0, &k3),
-            (1.0 / 6.0, &k4),
-        ],
-    );
-    let mut f1 = [0.0; N];
-    f(t + h, &y1, &mut f1);
-    Step {
-        y1,
-        f1,
-        err: 0.0,
-        segment: hermite(t, h, y, f0, &y1, &f1),
-    }
+    Stages::rk4(t, y, f0, h).run(f)
 }
 
 /// The cubic Hermite segment through `(y0, f0)` and `(y1, f1)`, written in
@@ -269,40 +243,194 @@ pub fn dopri5_step<const N: usize, F>(
 where
     F: FnMut(f64, &[f64; N], &mut [f64; N]),
 {
-    let k1 = f0;
-    let mut k2 = [0.0; N];
-    let mut k3 = [0.0; N];
-    let mut k4 = [0.0; N];
-    let mut k5 = [0.0; N];
-    let mut k6 = [0.0; N];
-    let mut k7 = [0.0; N];
-    f(t + C2 * h, &axpy(y, h, &[(A21, k1)]), &mut k2);
-    f(t + C3 * h, &axpy(y, h, &[(A31, k1), (A32, &k2)]), &mut k3);
-    f(
-        t + C4 * h,
-        &axpy(y, h, &[(A41, k1), (A42, &k2), (A43, &k3)]),
-        &mut k4,
-    );
-    f(
-        t + C5 * h,
-        &axpy(y, h, &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
-        &mut k5,
-    );
-    f(
-        t + h,
-        &axpy(
-            y,
+    Stages::dopri5(t, y, f0, h, *norm).run(f)
+}
+
+/// Which method a [`Stages`] takes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum StageMethod {
+    Rk4,
+    Dopri5(ErrorNorm),
+}
+
+/// One step taken one right-hand-side evaluation at a time, so that the
+/// stages of several steps (one per run of a batch) can be evaluated
+/// together: [`Stages::point`] says where the next stage evaluates,
+/// [`Stages::take`] takes its derivative, and once [`Stages::point`] is
+/// `None`, [`Stages::finish`] gives the step. [`rk4_step`] and
+/// [`dopri5_step`] are this loop with a closure, so a step taken either way
+/// has the same bits.
+///
+/// ```
+/// use mission_sim::integrate::{ErrorNorm, Stages, dopri5_step};
+///
+/// // y' = -y from y = 1, one step of 0.1.
+/// let f = |_t: f64, y: &[f64; 1], dy: &mut [f64; 1]| dy[0] = -y[0];
+/// let norm = ErrorNorm { rtol: 1e-6, atol: 1e-6, components: 1 };
+/// let mut stages = Stages::dopri5(0.0, &[1.0], &[-1.0], 0.1, norm);
+/// let mut dy = [0.0];
+/// while let Some((t, y)) = stages.point() {
+///     f(t, &y, &mut dy);
+///     stages.take(&dy);
+/// }
+/// let step = stages.finish();
+/// assert!((step.y1[0] - (-0.1f64).exp()).abs() < 1e-9);
+/// let alone = dopri5_step(&mut { f }, 0.0, &[1.0], &[-1.0], 0.1, &norm);
+/// assert_eq!(step.y1[0].to_bits(), alone.y1[0].to_bits());
+/// ```
+#[derive(Debug, Clone)]
+pub struct Stages<const N: usize> {
+    method: StageMethod,
+    t: f64,
+    h: f64,
+    y: [f64; N],
+    /// The stage derivatives: `k[0] = f0`, then one per evaluation taken.
+    k: [[f64; N]; 7],
+    /// The state at the end of the step, once its stage point is given.
+    y1: [f64; N],
+    /// Evaluations taken so far.
+    taken: usize,
+}
+
+impl<const N: usize> Stages<N> {
+    /// A classic RK4 step of length `h` from `(t, y)` with `f0 = f(t, y)`
+    /// (four evaluations: three stages and the end's derivative).
+    #[must_use]
+    pub fn rk4(t: f64, y: &[f64; N], f0: &[f64; N], h: f64) -> Self {
+        Self::new(StageMethod::Rk4, t, y, f0, h)
+    }
+
+    /// A Dormand-Prince 5(4) step of length `h` from `(t, y)` with
+    /// `f0 = f(t, y)`, its error measured by `norm` (six evaluations, the
+    /// last at the step's end: FSAL).
+    #[must_use]
+    pub fn dopri5(t: f64, y: &[f64; N], f0: &[f64; N], h: f64, norm: ErrorNorm) -> Self {
+        Self::new(StageMethod::Dopri5(norm), t, y, f0, h)
+    }
+
+    fn new(method: StageMethod, t: f64, y: &[f64; N], f0: &[f64; N], h: f64) -> Self {
+        let mut k = [[0.0; N]; 7];
+        k[0] = *f0;
+        Self {
+            method,
+            t,
             h,
-            &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
-        ),
-        &mut k6,
-    );
-    let y1 = axpy(
-        y,
-        h,
-        &[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
-    );
-    f(t + h, &y1, &mut k7);
+            y: *y,
+            k,
+            y1: *y,
+            taken: 0,
+        }
+    }
+
+    /// The time (s) and state of the next stage's evaluation, or `None`
+    /// when every stage has been taken.
+    pub fn point(&mut self) -> Option<(f64, [f64; N])> {
+        let (t, h, y, k) = (self.t, self.h, &self.y, &self.k);
+        let next = match (self.method, self.taken) {
+            (StageMethod::Rk4, 0) => (t + 0.5 * h, axpy(y, h, &[(0.5, &k[0])])),
+            (StageMethod::Rk4, 1) => (t + 0.5 * h, axpy(y, h, &[(0.5, &k[1])])),
+            (StageMethod::Rk4, 2) => (t + h, axpy(y, h, &[(1.0, &k[2])])),
+            (StageMethod::Rk4, 3) => {
+                let terms = [
+                    (1.0 / 6.0, &k[0]),
+                    (1.0 / 3.0, &k[1]),
+                    (1.0 / 3.0, &k[2]),
+                    (1.0 / 6.0, &k[3]),
+                ];
+                self.y1 = axpy(y, h, &terms);
+                (t + h, self.y1)
+            }
+            (StageMethod::Dopri5(_), 0) => (t + C2 * h, axpy(y, h, &[(A21, &k[0])])),
+            (StageMethod::Dopri5(_), 1) => (t + C3 * h, axpy(y, h, &[(A31, &k[0]), (A32, &k[1])])),
+            (StageMethod::Dopri5(_), 2) => {
+                let terms = [(A41, &k[0]), (A42, &k[1]), (A43, &k[2])];
+                (t + C4 * h, axpy(y, h, &terms))
+            }
+            (StageMethod::Dopri5(_), 3) => {
+                let terms = [(A51, &k[0]), (A52, &k[1]), (A53, &k[2]), (A54, &k[3])];
+                (t + C5 * h, axpy(y, h, &terms))
+            }
+            (StageMethod::Dopri5(_), 4) => {
+                let terms = [
+                    (A61, &k[0]),
+                    (A62, &k[1]),
+                    (A63, &k[2]),
+                    (A64, &k[3]),
+                    (A65, &k[4]),
+                ];
+                (t + h, axpy(y, h, &terms))
+            }
+            (StageMethod::Dopri5(_), 5) => {
+                let terms = [
+                    (A71, &k[0]),
+                    (A73, &k[2]),
+                    (A74, &k[3]),
+                    (A75, &k[4]),
+                    (A76, &k[5]),
+                ];
+                self.y1 = axpy(y, h, &terms);
+                (t + h, self.y1)
+            }
+            _ => return None,
+        };
+        Some(next)
+    }
+
+    /// Takes the derivative `dy` at the point [`Stages::point`] gave last.
+    pub fn take(&mut self, dy: &[f64; N]) {
+        self.taken += 1;
+        self.k[self.taken] = *dy;
+    }
+
+    /// The step, once every stage has been taken.
+    ///
+    /// # Panics
+    /// If a stage is still to be taken ([`Stages::point`] is not `None`).
+    #[must_use]
+    pub fn finish(&self) -> Step<N> {
+        let (t, h, y, y1, k) = (self.t, self.h, &self.y, &self.y1, &self.k);
+        match self.method {
+            StageMethod::Rk4 => {
+                assert_eq!(self.taken, 4, "an RK4 step takes four evaluations");
+                Step {
+                    y1: *y1,
+                    f1: k[4],
+                    err: 0.0,
+                    segment: hermite(t, h, y, &k[0], y1, &k[4]),
+                }
+            }
+            StageMethod::Dopri5(norm) => {
+                assert_eq!(self.taken, 6, "a Dormand-Prince step takes six evaluations");
+                dopri5_end(t, h, y, y1, k, &norm)
+            }
+        }
+    }
+
+    /// Takes every stage with `f` and finishes the step.
+    fn run<F>(mut self, f: &mut F) -> Step<N>
+    where
+        F: FnMut(f64, &[f64; N], &mut [f64; N]),
+    {
+        let mut dy = [0.0; N];
+        while let Some((tt, yy)) = self.point() {
+            f(tt, &yy, &mut dy);
+            self.take(&dy);
+        }
+        self.finish()
+    }
+}
+
+/// The error norm and dense output of a Dormand-Prince step from `(t, y)`
+/// to `y1` over `h` with the stage derivatives `k`.
+fn dopri5_end<const N: usize>(
+    t: f64,
+    h: f64,
+    y: &[f64; N],
+    y1: &[f64; N],
+    k: &[[f64; N]; 7],
+    norm: &ErrorNorm,
+) -> Step<N> {
+    let [k1, _, k3, k4, k5, k6, k7] = k;
     let ErrorNorm {
         rtol,
         atol,
@@ -328,8 +456,8 @@ where
         r[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
     }
     Step {
-        y1,
-        f1: k7,
+        y1: *y1,
+        f1: *k7,
         err: if err.is_nan() { f64::INFINITY } else { err },
         segment: Segment { t0_s: t, h_s: h, r },
     }

@@ -51,5 +51,7 @@ pub use settings::{
     ArrivalRule, Autonomy, CaptureCheck, Jitter, LostLinkPolicy, SampledStation, SimSettings,
     Station,
 };
-pub use simulator::{SIM_STATES, SimError, SimState, Simulator};
+pub use simulator::{
+    BATCH_LANES, BatchRecord, BatchRun, SIM_STATES, SimError, SimState, Simulator,
+};
 pub use trajectory::{Trajectory, TrajectoryRow};

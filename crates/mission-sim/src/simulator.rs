@@ -38,10 +38,14 @@
 //! `docs/simulator.md`; the event loop itself is `src/run/`, one concern a
 //! file.
 
+use std::ops::ControlFlow;
+
 use commlink::{LinkModel, LinkTrace, MarkovLink, SampleRng, StartState, Substream, substream_rng};
 use f16_control::AutopilotError;
 
-use crate::run::{Frames, History, Plant, RunSetup, SampledRun};
+use crate::run::{
+    Feed, Finished, Frames, History, Plant, RunBuffers, RunSetup, SampledRun, fly_batch,
+};
 use crate::{
     ArrivalRule, Autonomy, Guidance, Mission, ModalAutopilot, RunSummary, SimSettings, Station,
     Trajectory, WaypointGuidance,
@@ -88,12 +92,46 @@ pub struct Simulator<G = WaypointGuidance> {
     plant: Plant<G>,
     // Buffers reused from run to run.
     trace: LinkTrace,
-    hist: History,
-    captures_s: Vec<f64>,
+    buffers: RunBuffers,
     frames: Option<Frames>,
     /// A link that is always on (the sampled station's channels under the
     /// paper's rule, where the mask acts at application instead).
     always_on: LinkTrace,
+    /// The buffers of a batch's lanes.
+    lane_buffers: Vec<RunBuffers>,
+}
+
+/// Runs flown side by side by [`Simulator::fly_batch`]: the lanes of one
+/// batch of SIMD instructions. Four: on AVX-512 the model costs the same
+/// per run at four lanes as at eight (363 and 373 ns, issue 25 step 1),
+/// and with four the batch's instructions are fewest on AVX2 (callgrind,
+/// `docs/performance.md`); fewer lanes also empty less at a batch's end.
+pub const BATCH_LANES: usize = 4;
+
+/// One run of a batch ([`Simulator::fly_batch`]).
+#[derive(Debug, Clone, Copy)]
+pub struct BatchRun<'a> {
+    /// The run's link trace (see [`Simulator::sample_trace`]).
+    pub trace: &'a LinkTrace,
+    /// Uplink latency, s.
+    pub eps_up_s: f64,
+    /// Downlink latency, s.
+    pub eps_down_s: f64,
+    /// The sweep's master seed and the run's sample index: where a sampled
+    /// station draws its latency jitter from, as [`Simulator::fly_link`]
+    /// does.
+    pub master_seed: u64,
+    /// See `master_seed`.
+    pub sample_index: u64,
+}
+
+/// What a run of a batch leaves besides its summary.
+#[derive(Debug, Clone, Copy)]
+pub struct BatchRecord<'a> {
+    /// The capture times, s, one per captured waypoint.
+    pub waypoint_times_s: &'a [f64],
+    /// The recorded trajectory, when the batch records.
+    pub trajectory: Option<&'a Trajectory>,
 }
 
 impl Simulator<WaypointGuidance> {
@@ -131,10 +169,14 @@ impl<G: Guidance> Simulator<G> {
         Ok(Self {
             plant,
             trace: LinkTrace::default(),
-            hist: History::with_capacity(4096),
-            captures_s: Vec::with_capacity(mission.waypoints.len()),
+            buffers: RunBuffers {
+                hist: History::with_capacity(4096),
+                captures_s: Vec::with_capacity(mission.waypoints.len()),
+                trajectory: None,
+            },
             frames,
             always_on,
+            lane_buffers: Vec::new(),
         })
     }
 
@@ -147,7 +189,7 @@ impl<G: Guidance> Simulator<G> {
     /// The capture times (s) of the last run, one per captured waypoint.
     #[must_use]
     pub fn waypoint_times_s(&self) -> &[f64] {
-        &self.captures_s
+        &self.buffers.captures_s
     }
 
     /// The horizon (s) of the link traces a run samples: the time limit,
@@ -200,19 +242,119 @@ impl<G: Guidance> Simulator<G> {
     ) -> Result<RunSummary, SimError> {
         check_latency("eps_up_s", eps_up_s)?;
         check_latency("eps_down_s", eps_down_s)?;
-        let mut rng = substream_rng(master_seed, sample_index, Substream::LINK);
         let mut trace = std::mem::take(&mut self.trace);
-        let horizon = self.plant.horizon_s();
-        let r = link.sample_trace_into(horizon, &mut rng, &mut trace);
-        let rngs = [
-            substream_rng(master_seed, sample_index, Substream::UPLINK),
-            substream_rng(master_seed, sample_index, Substream::DOWNLINK),
-        ];
-        let out = r
-            .map_err(SimError::from)
-            .and_then(|()| self.run(&trace, eps_up_s, eps_down_s, rngs, trajectory));
+        let r = self.sample_trace(link, master_seed, sample_index, &mut trace);
+        let rngs = latency_streams(master_seed, sample_index);
+        let out = r.and_then(|()| self.run(&trace, eps_up_s, eps_down_s, rngs, trajectory));
         self.trace = trace;
         out
+    }
+
+    /// The link trace of sample `sample_index` of the sweep seeded
+    /// `master_seed` over `link`, into `trace`: the trace
+    /// [`Simulator::fly_link`] flies (the stream `commlink::substream_rng(
+    /// master_seed, sample_index, Substream::LINK)` over
+    /// [`Simulator::trace_horizon_s`]).
+    ///
+    /// # Errors
+    /// The link's error.
+    pub fn sample_trace<L: LinkModel + ?Sized>(
+        &self,
+        link: &L,
+        master_seed: u64,
+        sample_index: u64,
+        trace: &mut LinkTrace,
+    ) -> Result<(), SimError> {
+        let mut rng = substream_rng(master_seed, sample_index, Substream::LINK);
+        link.sample_trace_into(self.plant.horizon_s(), &mut rng, trace)?;
+        Ok(())
+    }
+
+    /// Flies `runs` side by side, [`BATCH_LANES`] at a time: the stages of
+    /// their steps are evaluated together, the aircraft model over the
+    /// lanes of one set of SIMD instructions (the widest this CPU has),
+    /// everything else run by run. Each run's summary and record are bit
+    /// for bit those of flying it alone ([`Simulator::fly_trace`] with its
+    /// trace and latencies, or [`Simulator::fly_link`] of its sample),
+    /// whatever runs share its batch. A lane whose run ends takes the next,
+    /// so a long run holds no other back. With a sampled station the runs
+    /// are flown one at a time.
+    ///
+    /// `done(i, summary, record)` is called as run `runs[i]` ends (not in
+    /// order); when it breaks, no further run starts (those flying finish
+    /// and are reported). `trajectory_rate_hz` records each run's
+    /// trajectory at that rate (Hz) into its record.
+    ///
+    /// # Errors
+    /// [`SimError`] naming a latency or `trajectory_rate_hz` out of range,
+    /// before any run is flown; a sampled station's error for a run's
+    /// latencies (the runs before it have been flown).
+    pub fn fly_batch<D>(
+        &mut self,
+        runs: &[BatchRun<'_>],
+        trajectory_rate_hz: Option<f64>,
+        mut done: D,
+    ) -> Result<(), SimError>
+    where
+        D: FnMut(usize, RunSummary, BatchRecord<'_>) -> ControlFlow<()>,
+    {
+        for run in runs {
+            check_latency("eps_up_s", run.eps_up_s)?;
+            check_latency("eps_down_s", run.eps_down_s)?;
+        }
+        if let Some(rate) = trajectory_rate_hz
+            && !(rate.is_finite() && rate > 0.0)
+        {
+            return Err(SimError::Setting {
+                field: "trajectory_rate_hz",
+                value: rate,
+                allowed: "finite and > 0 Hz",
+            });
+        }
+        if matches!(self.plant.settings.station, Station::Sampled(_)) {
+            return self.fly_one_at_a_time(runs, trajectory_rate_hz, done);
+        }
+        let mut feed = RunsFeed {
+            plant: &self.plant,
+            runs,
+            next: 0,
+            stopped: false,
+            trajectory_rate_hz,
+            done: &mut done,
+        };
+        fly_batch::<G, _, BATCH_LANES>(&mut feed, &mut self.lane_buffers);
+        Ok(())
+    }
+
+    /// [`Simulator::fly_batch`] of a sampled station: each run alone.
+    fn fly_one_at_a_time<D>(
+        &mut self,
+        runs: &[BatchRun<'_>],
+        trajectory_rate_hz: Option<f64>,
+        mut done: D,
+    ) -> Result<(), SimError>
+    where
+        D: FnMut(usize, RunSummary, BatchRecord<'_>) -> ControlFlow<()>,
+    {
+        let mut trajectory = trajectory_rate_hz.map(Trajectory::new);
+        for (i, run) in runs.iter().enumerate() {
+            let rngs = latency_streams(run.master_seed, run.sample_index);
+            let summary = self.run(
+                run.trace,
+                run.eps_up_s,
+                run.eps_down_s,
+                rngs,
+                trajectory.as_mut(),
+            )?;
+            let record = BatchRecord {
+                waypoint_times_s: &self.buffers.captures_s,
+                trajectory: trajectory.as_ref(),
+            };
+            if done(i, summary, record).is_break() {
+                break;
+            }
+        }
+        Ok(())
     }
 
     /// Flies the mission over a given link trace (deterministic; a sampled
@@ -230,10 +372,7 @@ impl<G: Guidance> Simulator<G> {
     ) -> Result<RunSummary, SimError> {
         check_latency("eps_up_s", eps_up_s)?;
         check_latency("eps_down_s", eps_down_s)?;
-        let rngs = [
-            substream_rng(0, 0, Substream::UPLINK),
-            substream_rng(0, 0, Substream::DOWNLINK),
-        ];
+        let rngs = latency_streams(0, 0);
         self.run(trace, eps_up_s, eps_down_s, rngs, trajectory)
     }
 
@@ -243,30 +382,105 @@ impl<G: Guidance> Simulator<G> {
         eps_up_s: f64,
         eps_down_s: f64,
         rngs: [SampleRng; 2],
-        trajectory: Option<&mut Trajectory>,
+        mut trajectory: Option<&mut Trajectory>,
     ) -> Result<RunSummary, SimError> {
         let settings = &self.plant.settings;
         let remote = settings.autonomy != Autonomy::Onboard;
-        let sampled = match (settings.station, self.frames.as_mut()) {
-            (Station::Sampled(st), Some(frames)) if remote => {
-                frames.prepare(&st, eps_up_s, eps_down_s)?;
+        let sampled = match (settings.station, self.frames.take()) {
+            (Station::Sampled(st), Some(mut frames)) if remote => {
+                if let Err(e) = frames.prepare(&st, eps_up_s, eps_down_s) {
+                    self.frames = Some(frames);
+                    return Err(e);
+                }
                 let packet = settings.arrival == ArrivalRule::Packet;
                 Some(SampledRun::new(&st, frames, rngs, &self.always_on, packet))
             }
-            _ => None,
+            (_, frames) => {
+                self.frames = frames;
+                None
+            }
         };
+        let mut buffers = std::mem::take(&mut self.buffers);
+        // The caller's trajectory is filled in place of its rows.
+        buffers.trajectory = trajectory
+            .as_deref_mut()
+            .map(|tr| std::mem::replace(tr, Trajectory::new(tr.rate_hz)));
         let setup = RunSetup {
             plant: &self.plant,
             trace,
             eps_up_s,
             eps_down_s,
             sampled,
-            hist: &mut self.hist,
-            captures_s: &mut self.captures_s,
-            trajectory,
+            buffers,
         };
-        Ok(setup.fly())
+        let mut done = setup.fly();
+        if let (Some(dst), Some(src)) = (trajectory, done.buffers.trajectory.take()) {
+            *dst = src;
+        }
+        if done.frames.is_some() {
+            self.frames = done.frames;
+        }
+        self.buffers = done.buffers;
+        Ok(done.summary)
     }
+}
+
+/// The runs of a [`Simulator::fly_batch`] as a batch's feed.
+struct RunsFeed<'a, 'd, G, D> {
+    plant: &'a Plant<G>,
+    runs: &'a [BatchRun<'a>],
+    next: usize,
+    /// `done` broke: no further run starts.
+    stopped: bool,
+    trajectory_rate_hz: Option<f64>,
+    done: &'d mut D,
+}
+
+impl<'a, G, D> Feed<'a, G> for RunsFeed<'a, '_, G, D>
+where
+    D: FnMut(usize, RunSummary, BatchRecord<'_>) -> ControlFlow<()>,
+{
+    fn next(&mut self, mut buffers: RunBuffers) -> Option<RunSetup<'a, G>> {
+        if self.stopped {
+            return None;
+        }
+        let run = self.runs.get(self.next)?;
+        self.next += 1;
+        buffers.trajectory = self.trajectory_rate_hz.map(|rate| {
+            let mut tr = buffers
+                .trajectory
+                .take()
+                .unwrap_or_else(|| Trajectory::new(rate));
+            tr.rate_hz = rate;
+            tr
+        });
+        Some(RunSetup {
+            plant: self.plant,
+            trace: run.trace,
+            eps_up_s: run.eps_up_s,
+            eps_down_s: run.eps_down_s,
+            sampled: None,
+            buffers,
+        })
+    }
+
+    fn done(&mut self, job: usize, finished: &Finished) {
+        let record = BatchRecord {
+            waypoint_times_s: &finished.buffers.captures_s,
+            trajectory: finished.buffers.trajectory.as_ref(),
+        };
+        if (self.done)(job, finished.summary, record).is_break() {
+            self.stopped = true;
+        }
+    }
+}
+
+/// The sampled station's latency streams of a sample: uplink, downlink.
+fn latency_streams(master_seed: u64, sample_index: u64) -> [SampleRng; 2] {
+    [
+        substream_rng(master_seed, sample_index, Substream::UPLINK),
+        substream_rng(master_seed, sample_index, Substream::DOWNLINK),
+    ]
 }
 
 fn check_probability(field: &'static str, v: f64) -> Result<(), SimError> {

@@ -54,21 +54,26 @@ impl Trajectory {
 /// right-hand side computes there. Recording evaluates the right-hand side
 /// outside the step and changes nothing of the run (its evaluations are not
 /// counted).
-pub(crate) struct TrajectorySink<'a> {
-    trajectory: &'a mut Trajectory,
+pub(crate) struct TrajectorySink {
+    trajectory: Trajectory,
     /// The index `k` of the next grid instant.
     next_k: f64,
 }
 
-impl<'a> TrajectorySink<'a> {
+impl TrajectorySink {
     /// A sink into `trajectory` (cleared), starting with `first` at `t = 0`.
-    pub(crate) fn start(trajectory: &'a mut Trajectory, first: TrajectoryRow) -> Self {
+    pub(crate) fn start(mut trajectory: Trajectory, first: TrajectoryRow) -> Self {
         trajectory.rows.clear();
         trajectory.rows.push(first);
         Self {
             trajectory,
             next_k: 1.0,
         }
+    }
+
+    /// The trajectory recorded.
+    pub(crate) fn into_trajectory(self) -> Trajectory {
+        self.trajectory
     }
 
     /// Records the grid instants in the accepted step `seg`, which ends at

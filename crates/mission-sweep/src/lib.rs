@@ -88,7 +88,9 @@ pub use link::LinkChoice;
 pub use lock::{LOCK_FILE, LockHolder, SweepLock};
 pub use manifest::{MANIFEST_FILE, Manifest, SweepFingerprint, Timing};
 pub use merge::merge_shards;
-pub use sample::{FailureKind, RunnerError, RunnerFactory, SampleResult, SampleRunner, SampleSpec};
+pub use sample::{
+    FailureKind, RunnerError, RunnerFactory, SampleResult, SampleRunner, SampleSpec, run_each,
+};
 pub use shard::Shard;
 pub use sim_runner::{LatencySplit, SimRunner, SimRunnerFactory};
 pub use status::{ShardStatus, SweepStatus, sweep_status};

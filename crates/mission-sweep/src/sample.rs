@@ -1,6 +1,8 @@
 //! One sample of a sweep: its specification, its outcome, and the runner
 //! traits that fly it.
 
+use std::ops::ControlFlow;
+
 /// One Monte Carlo sample: everything a [`SampleRunner`] needs to fly it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SampleSpec {
@@ -102,6 +104,45 @@ pub trait SampleRunner {
     /// A [`RunnerError`] when the sample cannot be flown at all; the sweep
     /// stops and reports it with the sample's index.
     fn run(&mut self, sample: &SampleSpec) -> Result<SampleResult, RunnerError>;
+
+    /// Flies `samples` and appends their outcomes to `out` in their order,
+    /// calling `ended` as each sample ends (for progress). Each outcome must
+    /// be the one [`SampleRunner::run`] gives for its sample: a runner that
+    /// flies samples side by side (the simulator's lanes) overrides this,
+    /// the default runs them one at a time. When `ended` breaks (the sweep
+    /// is interrupted) the runner may stop early: `out` then holds the
+    /// outcomes of the first samples only, maybe none.
+    ///
+    /// # Errors
+    /// The position in `samples` of a sample that could not be flown, and
+    /// its error (the outcomes before it may have been appended).
+    fn run_batch(
+        &mut self,
+        samples: &[SampleSpec],
+        out: &mut Vec<SampleResult>,
+        ended: &mut dyn FnMut() -> ControlFlow<()>,
+    ) -> Result<(), (usize, RunnerError)> {
+        run_each(self, samples, out, ended)
+    }
+}
+
+/// [`SampleRunner::run_batch`] one sample at a time (its default).
+///
+/// # Errors
+/// As [`SampleRunner::run_batch`].
+pub fn run_each<R: SampleRunner + ?Sized>(
+    runner: &mut R,
+    samples: &[SampleSpec],
+    out: &mut Vec<SampleResult>,
+    ended: &mut dyn FnMut() -> ControlFlow<()>,
+) -> Result<(), (usize, RunnerError)> {
+    for (k, sample) in samples.iter().enumerate() {
+        out.push(runner.run(sample).map_err(|e| (k, e))?);
+        if ended().is_break() {
+            break;
+        }
+    }
+    Ok(())
 }
 
 /// Builds the per-worker [`SampleRunner`]s of a sweep and describes their

@@ -19,17 +19,20 @@
 //!   missed), and over the end state of a ground impact (altitude at or
 //!   below the envelope's floor). Recording does not change the outcome.
 
-use commlink::{LinkTrace, MarkovLink, StartState, Substream, substream_rng};
+use std::ops::ControlFlow;
+
+use commlink::{LinkModel, LinkTrace, MarkovLink, StartState, Substream, substream_rng};
 use rcp_metrics::{LinkFamily, Named};
 use serde_json::json;
 
 use crate::LinkChoice;
 use crate::rare::{ImportanceLink, TraceWeight};
+use crate::sample::run_each;
 use crate::{FailureKind, RunnerError, RunnerFactory, SampleResult, SampleRunner, SampleSpec};
 use mission_sim::integrate::Method;
 use mission_sim::{
-    CaptureCheck, Mission, Outcome, RunSummary, SimError, SimSettings, Simulator, Station,
-    Trajectory,
+    BatchRun, CaptureCheck, Mission, Outcome, RunSummary, SimError, SimSettings, Simulator,
+    Station, Trajectory,
 };
 
 /// How the sweep's one-way latency `eps` maps to the uplink and downlink
@@ -174,6 +177,7 @@ impl SimRunnerFactory {
             importance: self.importance,
             link: self.link.clone(),
             scratch: LinkTrace::default(),
+            traces: Vec::new(),
         })
     }
 }
@@ -276,6 +280,8 @@ pub struct SimRunner {
     link: LinkChoice,
     /// A trace buffer for [`SimRunner::trace_weight`].
     scratch: LinkTrace,
+    /// The link traces of a batch's samples.
+    traces: Vec<LinkTrace>,
 }
 
 impl SimRunner {
@@ -377,44 +383,59 @@ impl SimRunner {
     /// The [`SampleResult`] of the last run, whose summary is `summary`.
     #[must_use]
     pub fn result_of(&self, summary: &RunSummary) -> SampleResult {
-        let (success, completion_time_s, failure_reason, end_time_s) = match summary.outcome {
-            Outcome::Success { completion_time_s } => {
-                (true, Some(completion_time_s), None, completion_time_s)
-            }
-            Outcome::Failure { reason, time_s } => (false, None, Some(map_reason(reason)), time_s),
-        };
-        let mut min_alt_ft = self
-            .trajectory
-            .rows
-            .iter()
-            .filter(|r| r.t_s <= end_time_s)
-            .map(|r| r.x[f16_dynamics::idx::ALT])
-            .fold(f64::INFINITY, f64::min);
-        if failure_reason == Some(FailureKind::GroundImpact) {
-            min_alt_ft = min_alt_ft.min(self.alt_floor_ft);
+        result_from(
+            summary,
+            &self.trajectory,
+            self.sim.last_trace(),
+            self.alt_floor_ft,
+        )
+    }
+}
+
+/// The [`SampleResult`] of a run with summary `summary`, its
+/// minimum-altitude trajectory and its link trace (see the module docs),
+/// the envelope's floor being `alt_floor_ft`.
+fn result_from(
+    summary: &RunSummary,
+    trajectory: &Trajectory,
+    trace: &LinkTrace,
+    alt_floor_ft: f64,
+) -> SampleResult {
+    let (success, completion_time_s, failure_reason, end_time_s) = match summary.outcome {
+        Outcome::Success { completion_time_s } => {
+            (true, Some(completion_time_s), None, completion_time_s)
         }
-        let trace = self.sim.last_trace();
-        let off_s: f64 = trace
-            .intervals()
-            .filter(|iv| !iv.2)
-            .map(|(a, b, _)| (b.min(end_time_s) - a).max(0.0))
-            .sum();
-        let link_off_fraction = if end_time_s > 0.0 {
-            (off_s / end_time_s).clamp(0.0, 1.0)
-        } else if trace.initial_on() {
-            0.0
-        } else {
-            1.0
-        };
-        SampleResult {
-            success,
-            completion_time_s,
-            failure_reason,
-            end_time_s,
-            waypoints_reached: u32::try_from(summary.waypoints_captured).unwrap_or(u32::MAX),
-            min_altitude_ft: min_alt_ft,
-            link_off_fraction,
-        }
+        Outcome::Failure { reason, time_s } => (false, None, Some(map_reason(reason)), time_s),
+    };
+    let mut min_alt_ft = trajectory
+        .rows
+        .iter()
+        .filter(|r| r.t_s <= end_time_s)
+        .map(|r| r.x[f16_dynamics::idx::ALT])
+        .fold(f64::INFINITY, f64::min);
+    if failure_reason == Some(FailureKind::GroundImpact) {
+        min_alt_ft = min_alt_ft.min(alt_floor_ft);
+    }
+    let off_s: f64 = trace
+        .intervals()
+        .filter(|iv| !iv.2)
+        .map(|(a, b, _)| (b.min(end_time_s) - a).max(0.0))
+        .sum();
+    let link_off_fraction = if end_time_s > 0.0 {
+        (off_s / end_time_s).clamp(0.0, 1.0)
+    } else if trace.initial_on() {
+        0.0
+    } else {
+        1.0
+    };
+    SampleResult {
+        success,
+        completion_time_s,
+        failure_reason,
+        end_time_s,
+        waypoints_reached: u32::try_from(summary.waypoints_captured).unwrap_or(u32::MAX),
+        min_altitude_ft: min_alt_ft,
+        link_off_fraction,
     }
 }
 
@@ -429,21 +450,27 @@ fn fly(
     (eps_up_s, eps_down_s): (f64, f64),
     trajectory: Option<&mut Trajectory>,
 ) -> Result<RunSummary, SimError> {
-    let rates = sim.settings().link_family.with_availability(sample.p_a)?;
     let (seed, index) = (sample.master_seed, sample.index);
+    let settings = *sim.settings();
+    with_link(&settings, link, importance, sample.p_a, |l| {
+        sim.fly_link(l, eps_up_s, eps_down_s, seed, index, trajectory)
+    })
+}
+
+/// `f` of the link a sample flies at availability `p_a`: the paper's
+/// Markov chain, the user's link or the importance-sampled one.
+fn with_link<R>(
+    settings: &SimSettings,
+    link: &LinkChoice,
+    importance: Option<ImportanceLink>,
+    p_a: f64,
+    f: impl FnOnce(&dyn LinkModel) -> Result<R, SimError>,
+) -> Result<R, SimError> {
+    let rates = settings.link_family.with_availability(p_a)?;
     match importance {
-        None if link.is_paper_default() => {
-            let link = MarkovLink::new(rates, StartState::On);
-            sim.fly_link(&link, eps_up_s, eps_down_s, seed, index, trajectory)
-        }
-        None => {
-            let model = link.model(sample.p_a, sim.settings())?;
-            sim.fly_link(&model, eps_up_s, eps_down_s, seed, index, trajectory)
-        }
-        Some(importance) => {
-            let link = importance.sampler(rates)?;
-            sim.fly_link(&link, eps_up_s, eps_down_s, seed, index, trajectory)
-        }
+        None if link.is_paper_default() => f(&MarkovLink::new(rates, StartState::On)),
+        None => f(&link.model(p_a, settings)?),
+        Some(importance) => f(&importance.sampler(rates)?),
     }
 }
 
@@ -462,6 +489,63 @@ impl SampleRunner for SimRunner {
     fn run(&mut self, sample: &SampleSpec) -> Result<SampleResult, RunnerError> {
         let summary = self.fly_summary(sample)?;
         Ok(self.result_of(&summary))
+    }
+
+    /// The samples flown side by side ([`Simulator::fly_batch`]), each
+    /// with the bits of [`SampleRunner::run`]. A sample whose link or
+    /// latencies are refused sends the whole batch one at a time, so that
+    /// the error names its sample.
+    fn run_batch(
+        &mut self,
+        samples: &[SampleSpec],
+        out: &mut Vec<SampleResult>,
+        ended: &mut dyn FnMut() -> ControlFlow<()>,
+    ) -> Result<(), (usize, RunnerError)> {
+        if self.traces.len() < samples.len() {
+            self.traces.resize_with(samples.len(), LinkTrace::default);
+        }
+        let settings = *self.sim.settings();
+        for (sample, trace) in samples.iter().zip(&mut self.traces) {
+            let sim = &self.sim;
+            let (seed, index) = (sample.master_seed, sample.index);
+            let sampled = with_link(&settings, &self.link, self.importance, sample.p_a, |l| {
+                sim.sample_trace(l, seed, index, trace)
+            });
+            if sampled.is_err() {
+                return run_each(self, samples, out, ended);
+            }
+        }
+        let runs: Vec<BatchRun<'_>> = samples
+            .iter()
+            .zip(&self.traces)
+            .map(|(sample, trace)| {
+                let (eps_up_s, eps_down_s) = self.latency.split_s(sample.eps_s);
+                BatchRun {
+                    trace,
+                    eps_up_s,
+                    eps_down_s,
+                    master_seed: sample.master_seed,
+                    sample_index: sample.index,
+                }
+            })
+            .collect();
+        let mut results = vec![None; samples.len()];
+        let floor_ft = self.alt_floor_ft;
+        let rate_hz = self.trajectory.rate_hz;
+        let empty = Trajectory::new(rate_hz);
+        let flown = self
+            .sim
+            .fly_batch(&runs, Some(rate_hz), |i, summary, record| {
+                let trajectory = record.trajectory.unwrap_or(&empty);
+                results[i] = Some(result_from(&summary, trajectory, runs[i].trace, floor_ft));
+                ended()
+            });
+        if flown.is_err() {
+            return run_each(self, samples, out, ended);
+        }
+        // All of them, or (stopped early) the first ones flown.
+        out.extend(results.into_iter().map_while(|r| r));
+        Ok(())
     }
 }
 

@@ -17,7 +17,8 @@
 //! [`FALLBACK_INTEGRATORS`] (see `state.rs`).
 
 use f16_control::References;
-use f16_dynamics::{ControlVector, NUM_STATES, StateTrig, StateVector};
+use f16_dynamics::real::Lanes;
+use f16_dynamics::{ControlVector, Derivatives, NUM_CONTROLS, NUM_STATES, StateTrig, StateVector};
 
 use super::continuous_station::{ContinuousStation, Delays, PreHistory, Targets};
 use super::history::History;
@@ -241,6 +242,27 @@ impl<G: Guidance> Rhs<'_, G> {
     pub(crate) fn eval(&self, t: f64, y: &SimState, dy: &mut SimState) -> Aux {
         let x = aircraft(y);
         let trig = StateTrig::new(&x);
+        let control = self.control(t, y, &x, &trig, true);
+        let d = self
+            .plant
+            .model
+            .derivatives_with_trig(&x, &control.u, &trig);
+        let measured = self.plant.llc.measured_ps_nyr(&x, &d);
+        self.finish_eval(y, &control, &d, measured, dy)
+    }
+
+    /// The derivative into `dy` and what the loop computed, from the
+    /// control side `control` at `y`, the aircraft's derivative `d` under
+    /// its command and the measured `(ps, Ny + r)` there.
+    #[inline]
+    fn finish_eval(
+        &self,
+        y: &SimState,
+        control: &Control,
+        d: &Derivatives,
+        (ps, ny_r): (f64, f64),
+        dy: &mut SimState,
+    ) -> Aux {
         let i = integrators(y);
         let c = self.ctx;
         let Control {
@@ -249,9 +271,7 @@ impl<G: Guidance> Rhs<'_, G> {
             int_refs: d_i_refs,
             fallback,
             v,
-        } = self.control(t, y, &x, &trig, true);
-        let d = self.plant.model.derivatives_with_trig(&x, &u, &trig);
-        let (ps, ny_r) = self.plant.llc.measured_ps_nyr(&x, &d);
+        } = *control;
         dy[..NUM_STATES].copy_from_slice(&d.xdot);
         let station_frame =
             c.frame.is_some() && self.plant.settings.autonomy == Autonomy::RemotePilot;
@@ -288,6 +308,65 @@ impl<G: Guidance> Rhs<'_, G> {
     }
 }
 
+/// The right-hand sides of a batch of runs that fly one plant, lane `i`
+/// being run `rhs[i]` at `(t[i], y[i])`, into `dy`, with each run's
+/// unsaturated command into `v`: the aircraft's derivative, its sines and
+/// cosines and measured outputs over the lanes
+/// ([`f16_dynamics::F16::derivatives_lanes`]), the control side run by run.
+/// Each lane has the bits of [`Rhs::eval`] of its run alone. An empty lane
+/// (`None`) computes the aircraft at its `y` under the first run's command,
+/// and its `dy` and `v` are left as they are.
+///
+/// Always inlined, so that the lanes compile to the vector instructions of
+/// the batch's [`pulp::Arch::dispatch`].
+///
+/// # Panics
+/// If every lane is empty.
+#[inline(always)]
+pub(crate) fn eval_lanes<G: Guidance, const W: usize>(
+    rhs: &[Option<Rhs<'_, G>>; W],
+    t: &[f64; W],
+    y: &[SimState; W],
+    dy: &mut [SimState; W],
+    v: &mut [ControlVector; W],
+) {
+    let mut xl = [Lanes([0.0; W]); NUM_STATES];
+    for (i, yi) in y.iter().enumerate() {
+        for (k, xk) in xl.iter_mut().enumerate() {
+            xk.0[i] = yi[k];
+        }
+    }
+    let trig = StateTrig::new(&xl);
+    let mut controls: [Option<Control>; W] = [None; W];
+    let mut plant: Option<&Plant<G>> = None;
+    for (i, r) in rhs.iter().enumerate() {
+        if let Some(r) = r {
+            debug_assert!(plant.is_none_or(|p| std::ptr::eq(p, r.plant)), "one plant");
+            plant = Some(r.plant);
+            let x = aircraft(&y[i]);
+            controls[i] = Some(r.control(t[i], &y[i], &x, &trig.lane(i), true));
+        }
+    }
+    let (Some(plant), Some(first)) = (plant, controls.iter().flatten().next()) else {
+        panic!("a batch's evaluation with no run");
+    };
+    let mut ul = [Lanes([0.0; W]); NUM_CONTROLS];
+    for (i, c) in controls.iter().enumerate() {
+        let u = c.as_ref().unwrap_or(first).u;
+        for (k, uk) in ul.iter_mut().enumerate() {
+            uk.0[i] = u[k];
+        }
+    }
+    let d = plant.model.derivatives_lanes(&xl, &ul, &trig);
+    let (ps, ny_r) = plant.llc.measured_ps_nyr(&xl, &d);
+    for (i, (r, c)) in rhs.iter().zip(&controls).enumerate() {
+        if let (Some(r), Some(c)) = (r, c) {
+            let measured = (ps.0[i], ny_r.0[i]);
+            v[i] = r.finish_eval(&y[i], c, &d.lane(i), measured, &mut dy[i]).v;
+        }
+    }
+}
+
 /// The closed loop of one run: the plant, the run's discrete state, the
 /// dense-output history and the count of right-hand-side evaluations.
 pub(crate) struct ClosedLoop<'a, G> {
@@ -296,7 +375,7 @@ pub(crate) struct ClosedLoop<'a, G> {
     /// The run's discrete state.
     pub(crate) ctx: Ctx,
     /// The dense-output history.
-    pub(crate) hist: &'a mut History,
+    pub(crate) hist: History,
     /// Right-hand-side evaluations so far, all included (steps, event
     /// searches and probes, telemetry frames).
     pub(crate) evals: u64,
@@ -309,7 +388,7 @@ impl<G: Guidance> ClosedLoop<'_, G> {
         Rhs {
             plant: self.plant,
             ctx: &self.ctx,
-            hist: self.hist,
+            hist: &self.hist,
         }
     }
 

@@ -41,10 +41,12 @@
 //!    (and implementing `Onboard`).
 //! 5. The stepper and its step-size control (`stepper.rs`).
 //! 6. The run: this file and `step.rs` (one try at a step, the rest of
-//!    `Run`'s methods).
+//!    `Run`'s methods); `batch.rs`, runs flown side by side, the stages of
+//!    their steps evaluated together (`docs/simulator.md`, "Batches").
 //!
 //! Trajectory recording is the sink of `crate::trajectory`.
 
+mod batch;
 mod capture;
 mod checks;
 mod closed_loop;
@@ -62,6 +64,7 @@ mod stops;
 use commlink::LinkTrace;
 use f16_dynamics::{ControlVector, NUM_STATES, idx};
 
+pub(crate) use batch::{Feed, fly_batch};
 pub(crate) use closed_loop::ClosedLoop;
 pub(crate) use history::History;
 pub(crate) use plant::Plant;
@@ -79,7 +82,7 @@ use link::{LinkState, LinkSwitches, LostLinkHold, commands_arrive};
 use sampled_station::CommandFrame;
 use saturation::{NO_LAW, Sat, Switch};
 use state::Now;
-use stepper::Stepper;
+use stepper::{Stepper, Trial};
 use stops::{Stop, StopKind};
 
 /// Most saturation-mode changes at one instant without a step in between:
@@ -87,24 +90,41 @@ use stops::{Stop, StopKind};
 const MAX_SWITCHES_AT_INSTANT: u32 = 8;
 
 /// Everything a run is started with: the plant, the link trace and
-/// latencies, the sampled station (if it runs), and the simulator's buffers
-/// it reuses.
+/// latencies, the sampled station (if it runs), and the buffers it fills.
 pub(crate) struct RunSetup<'a, G> {
     pub(crate) plant: &'a Plant<G>,
     pub(crate) trace: &'a LinkTrace,
     pub(crate) eps_up_s: f64,
     pub(crate) eps_down_s: f64,
     pub(crate) sampled: Option<SampledRun<'a>>,
-    pub(crate) hist: &'a mut History,
-    pub(crate) captures_s: &'a mut Vec<f64>,
-    pub(crate) trajectory: Option<&'a mut Trajectory>,
+    pub(crate) buffers: RunBuffers,
 }
 
 impl<G: Guidance> RunSetup<'_, G> {
     /// Flies the run to its end.
-    pub(crate) fn fly(self) -> RunSummary {
+    pub(crate) fn fly(self) -> Finished {
         Run::start(self).fly()
     }
+}
+
+/// The buffers a run fills, reused from run to run: moved into the run by
+/// its [`RunSetup`] and handed back when it ends ([`Finished`]).
+#[derive(Debug, Clone, Default)]
+pub(crate) struct RunBuffers {
+    /// The dense-output history.
+    pub(crate) hist: History,
+    /// The capture times, s (the simulator's `waypoint_times_s`).
+    pub(crate) captures_s: Vec<f64>,
+    /// The trajectory, when the run records one (cleared at the start).
+    pub(crate) trajectory: Option<Trajectory>,
+}
+
+/// A run that ended: its summary, its buffers and the sampled station's
+/// frame channels (if it ran).
+pub(crate) struct Finished {
+    pub(crate) summary: RunSummary,
+    pub(crate) buffers: RunBuffers,
+    pub(crate) frames: Option<Frames>,
 }
 
 /// What the saturation switches of a run keep between steps.
@@ -161,10 +181,10 @@ struct Run<'a, G> {
     view: DelayedView,
     sampled: Option<SampledRun<'a>>,
     /// The capture times so far (the simulator's `waypoint_times_s`).
-    captures_s: &'a mut Vec<f64>,
+    captures_s: Vec<f64>,
     capture: CaptureTracker,
     switches: SwitchTracker,
-    sink: Option<TrajectorySink<'a>>,
+    sink: Option<TrajectorySink>,
     /// The link matters (not on board).
     remote: bool,
     /// The flown time during which commands arrived, s.
@@ -196,8 +216,13 @@ impl<'a, G: Guidance> Run<'a, G> {
                 d_s: 0.0,
             }
         };
-        s.captures_s.clear();
-        s.hist.clear();
+        let RunBuffers {
+            mut hist,
+            mut captures_s,
+            trajectory,
+        } = s.buffers;
+        captures_s.clear();
+        hist.clear();
         let pre = pre_history(plant);
         let init_on = s.trace.initial_on();
         let ctx = Ctx {
@@ -234,7 +259,7 @@ impl<'a, G: Guidance> Run<'a, G> {
         let mut lp = ClosedLoop {
             plant,
             ctx,
-            hist: s.hist,
+            hist,
             evals: 0,
         };
         let mut now = Now {
@@ -244,7 +269,7 @@ impl<'a, G: Guidance> Run<'a, G> {
         };
         now.y[..NUM_STATES].copy_from_slice(&plant.x0);
         let aux = lp.eval_settled(0.0, &now.y, &mut now.f0);
-        let sink = s.trajectory.map(|tr| {
+        let sink = trajectory.map(|tr| {
             let first = TrajectoryRow {
                 t_s: 0.0,
                 x: plant.x0,
@@ -263,7 +288,7 @@ impl<'a, G: Guidance> Run<'a, G> {
             links,
             view: DelayedView::new(&delays),
             sampled: s.sampled,
-            captures_s: s.captures_s,
+            captures_s,
             capture: CaptureTracker::default(),
             switches: SwitchTracker {
                 pending: None,
@@ -283,16 +308,31 @@ impl<'a, G: Guidance> Run<'a, G> {
     }
 
     /// The state machine (see the module docs).
-    fn fly(mut self) -> RunSummary {
+    fn fly(mut self) -> Finished {
+        loop {
+            let trial = match self.next_trial() {
+                Ok(trial) => trial,
+                Err(end) => return self.finish(end),
+            };
+            let attempt = self.stepper.attempt(&mut self.lp, &self.now, &trial);
+            if let Progress::Ended(end) = self.conclude(&trial, &attempt) {
+                return self.finish(end);
+            }
+        }
+    }
+
+    /// The state machine up to the next step to compute: the changes at
+    /// `t` applied, the end of the run (`Err`) or the next stop found, and
+    /// the trial step towards it planned.
+    fn next_trial(&mut self) -> Result<Trial, End> {
         loop {
             self.apply_changes_at_now();
             if let Some(end) = self.end_of_run() {
-                return self.summary(end);
+                return Err(end);
             }
             let stop = self.next_stop();
-            match self.step_towards(stop) {
-                Progress::Accepted | Progress::Retry => {}
-                Progress::Ended(end) => return self.summary(end),
+            if let Some(trial) = self.plan(stop) {
+                return Ok(trial);
             }
         }
     }
@@ -304,7 +344,7 @@ impl<'a, G: Guidance> Run<'a, G> {
         let mut changed = self.links.apply_due(t, &mut self.lp.ctx.link);
         changed |= self
             .view
-            .apply_due(t, self.captures_s, &mut self.lp.ctx.targets);
+            .apply_due(t, &self.captures_s, &mut self.lp.ctx.targets);
         if let Some(sm) = self.sampled.as_mut() {
             changed |= sm.events(self.lp.plant, &mut self.lp, self.trace, &self.now);
         }
@@ -366,7 +406,7 @@ impl<'a, G: Guidance> Run<'a, G> {
                 tc + plant.settings.fly_after_completion_s
             });
         let mut stop = self.links.next_stop(Stop::at(end, StopKind::End));
-        stop = self.view.next_stop(stop, self.now.t, self.captures_s);
+        stop = self.view.next_stop(stop, self.now.t, &self.captures_s);
         if let (Some(sm), Some(frame)) = (&self.sampled, &self.lp.ctx.frame) {
             stop = sm.next_stop(stop, self.now.t, frame);
         }
@@ -375,6 +415,19 @@ impl<'a, G: Guidance> Run<'a, G> {
                 self.switches.pending.map(|s| s.t_s),
                 StopKind::SaturationSwitch,
             )
+    }
+
+    /// The run ended with `end`: its summary, and its buffers handed back.
+    fn finish(self, end: End) -> Finished {
+        Finished {
+            summary: self.summary(end),
+            frames: self.sampled.map(SampledRun::into_frames),
+            buffers: RunBuffers {
+                hist: self.lp.hist,
+                captures_s: self.captures_s,
+                trajectory: self.sink.map(TrajectorySink::into_trajectory),
+            },
+        }
     }
 
     /// The run's summary.
@@ -434,17 +487,13 @@ mod tests {
         let mission = Mission::paper_s2();
         let plant = plant(&mission);
         let trace = LinkTrace::from_switches(true, vec![0.5, 3.0], 200.0).unwrap();
-        let mut hist = History::with_capacity(64);
-        let mut captures = Vec::new();
         let mut run = Run::start(RunSetup {
             plant: &plant,
             trace: &trace,
             eps_up_s: 0.25,
             eps_down_s: 0.25,
             sampled: None,
-            hist: &mut hist,
-            captures_s: &mut captures,
-            trajectory: None,
+            buffers: RunBuffers::default(),
         });
         let mut kinds = Vec::new();
         while run.now.t < 0.5 {

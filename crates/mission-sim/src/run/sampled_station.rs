@@ -232,7 +232,7 @@ impl StationState {
 
 /// The sampled station of one run.
 pub(crate) struct SampledRun<'a> {
-    frames: &'a mut Frames,
+    frames: Frames,
     /// Latency streams: uplink, downlink.
     rngs: [SampleRng; 2],
     station: StationState,
@@ -260,7 +260,7 @@ impl<'a> SampledRun<'a> {
     /// downlink); `packet` under the packet rule.
     pub(crate) fn new(
         st: &SampledStation,
-        frames: &'a mut Frames,
+        frames: Frames,
         rngs: [SampleRng; 2],
         always_on: &'a LinkTrace,
         packet: bool,
@@ -287,6 +287,11 @@ impl<'a> SampledRun<'a> {
             first_arrival_s: uhi + dhi,
             next_frame_k: 0.0,
         }
+    }
+
+    /// The frame channels, handed back at the run's end.
+    pub(crate) fn into_frames(self) -> Frames {
+        self.frames
     }
 
     /// When the first command frame can arrive, s.

@@ -31,15 +31,28 @@ enum Review {
 
 impl<G: Guidance> Run<'_, G> {
     /// One try at a step towards `stop`.
+    #[cfg(test)]
     pub(super) fn step_towards(&mut self, stop: Stop) -> Progress {
-        let trial = self.stepper.trial(self.now.t, stop.t_s);
-        if self.switch_ahead(&trial) {
+        let Some(trial) = self.plan(stop) else {
             return Progress::Retry;
-        }
+        };
         let attempt = self.stepper.attempt(&mut self.lp, &self.now, &trial);
+        self.conclude(&trial, &attempt)
+    }
+
+    /// The trial step towards `stop`, or `None` when a saturation switch
+    /// found ahead applied now or became the stop (plan again).
+    pub(super) fn plan(&mut self, stop: Stop) -> Option<Trial> {
+        let trial = self.stepper.trial(self.now.t, stop.t_s);
+        (!self.switch_ahead(&trial)).then_some(trial)
+    }
+
+    /// The computed trial step: rejected (retried smaller), redone to end
+    /// on an event found inside it, or accepted.
+    pub(super) fn conclude(&mut self, trial: &Trial, attempt: &Attempt) -> Progress {
         let err = attempt.step.err;
         if self.stepper.rejects(err) {
-            return match self.stepper.reject(&trial, err) {
+            return match self.stepper.reject(trial, err) {
                 Ok(()) => Progress::Retry,
                 Err(StepCollapsed) => {
                     let t = self.now.t;
@@ -49,9 +62,9 @@ impl<G: Guidance> Run<'_, G> {
         }
         let mut seg = attempt.step.segment;
         seg.h_s = trial.t1_s - trial.t0_s;
-        match self.review(&trial, &attempt.watch, &seg) {
+        match self.review(trial, &attempt.watch, &seg) {
             Review::Redo => Progress::Retry,
-            Review::Accept(at_end) => self.accept(&trial, &attempt, &seg, at_end),
+            Review::Accept(at_end) => self.accept(trial, attempt, &seg, at_end),
         }
     }
 

@@ -9,11 +9,13 @@
 //! `beta = 0.04`), with no growth right after a rejection; RK4's step is
 //! fixed.
 
-use super::closed_loop::{ClosedLoop, Rhs};
-use super::saturation::StageWatch;
+use f16_dynamics::ControlVector;
+
+use super::closed_loop::ClosedLoop;
+use super::saturation::{Sat, StageWatch};
 use super::state::{AIRCRAFT_AND_INTEGRATORS, Now};
-use crate::integrate::{ErrorNorm, Method, Step, dopri5_step, rk4_step};
-use crate::{Guidance, SIM_STATES};
+use crate::integrate::{ErrorNorm, Method, Stages, Step};
+use crate::{Guidance, SIM_STATES, SimState};
 
 /// Safety factor of the step-size proposals.
 const SAFETY: f64 = 0.9;
@@ -71,6 +73,78 @@ pub(crate) struct Attempt {
     pub(crate) watch: StageWatch,
 }
 
+/// A pass of the method's stages, with what they see of the command.
+#[derive(Debug, Clone)]
+struct Pass {
+    stages: Stages<SIM_STATES>,
+    watch: StageWatch,
+    /// The saturation modes and limits the stages are watched against.
+    sat: [Sat; 4],
+    lim: [[f64; 2]; 4],
+    /// This pass is the corrector (the second).
+    corrector: bool,
+}
+
+/// A trial step being computed, one right-hand-side evaluation at a time:
+/// [`Computing::point`] says where the next stage evaluates,
+/// [`Computing::take`] takes its derivative and unsaturated command, and
+/// at the end of a pass [`Computing::end_pass`] gives the step, or starts
+/// the second, corrector pass of a step longer than the control delay `D`
+/// (its later stages read the delayed state inside the step itself) that
+/// reads the first pass's interpolant. [`Stepper::attempt`] is this loop
+/// for one run; the batch takes the stages of many runs together.
+#[derive(Debug, Clone)]
+pub(crate) struct Computing {
+    /// The step's length, s.
+    h_s: f64,
+    overlap: bool,
+    pass: Pass,
+    /// Right-hand-side evaluations taken so far.
+    evals: u64,
+}
+
+impl Computing {
+    /// The time (s) and state of the next stage's evaluation, `None` at the
+    /// end of a pass.
+    #[inline]
+    pub(crate) fn point(&mut self) -> Option<(f64, SimState)> {
+        self.pass.stages.point()
+    }
+
+    /// Takes the derivative `dy` and the unsaturated command `v` at the
+    /// last point.
+    #[inline]
+    pub(crate) fn take(&mut self, dy: &SimState, v: &ControlVector) {
+        self.evals += 1;
+        self.pass.watch.observe(v, &self.pass.sat, &self.pass.lim);
+        self.pass.stages.take(dy);
+    }
+
+    /// The pass ended: the computed step, or `None` when the corrector pass
+    /// starts (its stages are then to be taken).
+    pub(crate) fn end_pass<G: Guidance>(
+        &mut self,
+        stepper: &mut Stepper,
+        lp: &mut ClosedLoop<'_, G>,
+        now: &Now,
+    ) -> Option<Attempt> {
+        let attempt = Attempt {
+            step: self.pass.stages.finish(),
+            watch: self.pass.watch,
+        };
+        if self.overlap && !self.pass.corrector {
+            stepper.corrector_passes += 1;
+            lp.hist.tentative = Some(attempt.step.segment);
+            self.pass = stepper.pass(lp, now, self.h_s);
+            self.pass.corrector = true;
+            return None;
+        }
+        lp.hist.tentative = None;
+        lp.evals += self.evals;
+        Some(attempt)
+    }
+}
+
 /// The step size collapsed below [`H_MIN_S`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct StepCollapsed;
@@ -126,57 +200,62 @@ impl Stepper {
         }
     }
 
-    /// Computes the trial step from `now`; a step longer than the control
-    /// delay `D` (its later stages read the delayed state inside the step
-    /// itself) gets a second pass that reads the first pass's interpolant.
+    /// Computes the trial step from `now` (see [`Computing`]).
     pub(crate) fn attempt<G: Guidance>(
         &mut self,
         lp: &mut ClosedLoop<'_, G>,
         now: &Now,
         trial: &Trial,
     ) -> Attempt {
-        let d_s = lp.ctx.delays.d_s;
-        let overlap = d_s > 0.0 && trial.t1_s - d_s > now.t;
-        let mut evals = 0;
-        let mut attempt = self.one_step(&lp.rhs(), now, trial.h_s, &mut evals);
-        if overlap {
-            self.corrector_passes += 1;
-            lp.hist.tentative = Some(attempt.step.segment);
-            attempt = self.one_step(&lp.rhs(), now, trial.h_s, &mut evals);
+        let mut computing = self.start_attempt(lp, now, *trial);
+        let mut dy = [0.0; SIM_STATES];
+        loop {
+            while let Some((t, y)) = computing.point() {
+                let aux = lp.rhs().eval(t, &y, &mut dy);
+                computing.take(&dy, &aux.v);
+            }
+            if let Some(attempt) = computing.end_pass(self, lp, now) {
+                return attempt;
+            }
         }
-        lp.hist.tentative = None;
-        lp.evals += evals;
-        attempt
     }
 
-    /// One pass of the method over `h` from `now`.
-    fn one_step<G: Guidance>(
+    /// The trial step from `now`, to be computed one stage at a time.
+    pub(crate) fn start_attempt<G: Guidance>(
         &self,
-        rhs: &Rhs<'_, G>,
+        lp: &ClosedLoop<'_, G>,
         now: &Now,
-        h: f64,
-        evals: &mut u64,
-    ) -> Attempt {
-        let lim = rhs.plant.limits();
-        let sat = rhs.ctx.sat;
-        let mut watch = StageWatch::default();
-        let mut f = |tt: f64, yy: &[f64; SIM_STATES], dy: &mut [f64; SIM_STATES]| {
-            *evals += 1;
-            let a = rhs.eval(tt, yy, dy);
-            watch.observe(&a.v, &sat, &lim);
-        };
-        let step = match self.method {
+        trial: Trial,
+    ) -> Computing {
+        let d_s = lp.ctx.delays.d_s;
+        Computing {
+            h_s: trial.h_s,
+            overlap: d_s > 0.0 && trial.t1_s - d_s > now.t,
+            pass: self.pass(lp, now, trial.h_s),
+            evals: 0,
+        }
+    }
+
+    /// One pass of the method over `h` from `now`, its stages to be taken.
+    fn pass<G: Guidance>(&self, lp: &ClosedLoop<'_, G>, now: &Now, h: f64) -> Pass {
+        let stages = match self.method {
             Method::Dopri5 { rtol, atol, .. } => {
                 let norm = ErrorNorm {
                     rtol,
                     atol,
                     components: AIRCRAFT_AND_INTEGRATORS,
                 };
-                dopri5_step(&mut f, now.t, &now.y, &now.f0, h, &norm)
+                Stages::dopri5(now.t, &now.y, &now.f0, h, norm)
             }
-            Method::Rk4 { .. } => rk4_step(&mut f, now.t, &now.y, &now.f0, h),
+            Method::Rk4 { .. } => Stages::rk4(now.t, &now.y, &now.f0, h),
         };
-        Attempt { step, watch }
+        Pass {
+            stages,
+            watch: StageWatch::default(),
+            sat: lp.ctx.sat,
+            lim: lp.plant.limits(),
+            corrector: false,
+        }
     }
 
     /// Whether the error estimate `err` rejects a step (Dormand-Prince: a

@@ -2,6 +2,7 @@
 //! instead of one per file, as ripgrep's and rust-analyzer's `tests/it` do):
 //! each module is a group of tests, run alone with `cargo test -p mission-sim --test it MODULE`.
 
+mod batch;
 mod convergence;
 mod golden_bits;
 mod mission_files;

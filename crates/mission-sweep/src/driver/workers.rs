@@ -2,6 +2,7 @@
 //! worker running its chunks' samples in index order and writing each chunk
 //! atomically; the first error stops every worker.
 
+use std::ops::ControlFlow;
 use std::path::Path;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
@@ -11,6 +12,13 @@ use crate::design::Sampler;
 use crate::error::SweepError;
 use crate::store::{SampleRow, chunk_file_name, chunk_range, write_chunk_atomic};
 use crate::{RunnerFactory, SampleRunner, SampleSpec};
+
+/// Most samples a worker hands its runner at once
+/// ([`SampleRunner::run_batch`]; a chunk of the default 1,024 goes whole):
+/// the more, the smaller the share of a batch's end, where the
+/// simulator's lanes empty. An interrupt or another worker's failure
+/// stops a batch as its next sample ends.
+const BATCH_SAMPLES: usize = 4096;
 
 /// What this session's workers did.
 pub(super) struct Tally {
@@ -143,9 +151,10 @@ impl<F: RunnerFactory> SweepJob<'_, F> {
         }
     }
 
-    /// Runs the samples of `chunk` in index order into `rows` (cleared
-    /// first), telling the progress of each; stops early when `queue` says
-    /// another worker failed.
+    /// Runs the samples of `chunk` into `rows` (cleared first) in index
+    /// order, [`BATCH_SAMPLES`] at a time through
+    /// [`SampleRunner::run_batch`], telling the progress of each; stops
+    /// early when `queue` says another worker failed.
     fn run_chunk(
         &self,
         runner: &mut F::Runner,
@@ -155,24 +164,34 @@ impl<F: RunnerFactory> SweepJob<'_, F> {
     ) -> Result<ChunkEnd, SweepError> {
         let settings = self.settings;
         rows.clear();
-        for index in chunk_range(chunk, settings.chunk_size, settings.samples) {
-            let (p_a, eps_s) = self.sampler.draw(settings.master_seed, index);
-            let spec = SampleSpec {
-                index,
-                p_a,
-                eps_s,
-                master_seed: settings.master_seed,
-            };
-            match runner.run(&spec) {
-                Ok(result) => rows.push(SampleRow { spec, result }),
-                Err(source) => {
-                    return Err(SweepError::Runner {
-                        sample: Some(index),
-                        source,
-                    });
+        let specs: Vec<SampleSpec> = chunk_range(chunk, settings.chunk_size, settings.samples)
+            .map(|index| {
+                let (p_a, eps_s) = self.sampler.draw(settings.master_seed, index);
+                SampleSpec {
+                    index,
+                    p_a,
+                    eps_s,
+                    master_seed: settings.master_seed,
                 }
-            }
-            self.progress.advance(1);
+            })
+            .collect();
+        let mut results = Vec::with_capacity(specs.len().min(BATCH_SAMPLES));
+        for batch in specs.chunks(BATCH_SAMPLES) {
+            results.clear();
+            let mut ended = || {
+                self.progress.advance(1);
+                if self.progress.cancelled() || queue.stopped(Ordering::Relaxed) {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            };
+            runner
+                .run_batch(batch, &mut results, &mut ended)
+                .map_err(|(k, source)| SweepError::Runner {
+                    sample: Some(batch[k].index),
+                    source,
+                })?;
             if self.progress.cancelled() {
                 queue.fail(SweepError::Interrupted);
                 return Ok(ChunkEnd::Stopped);
@@ -180,6 +199,14 @@ impl<F: RunnerFactory> SweepJob<'_, F> {
             if queue.stopped(Ordering::Relaxed) {
                 return Ok(ChunkEnd::Stopped);
             }
+            if let Some(missing) = batch.get(results.len()) {
+                return Err(SweepError::Runner {
+                    sample: Some(missing.index),
+                    source: "the runner gave no outcome for this sample".into(),
+                });
+            }
+            let flown = batch.iter().zip(&results);
+            rows.extend(flown.map(|(&spec, &result)| SampleRow { spec, result }));
         }
         Ok(ChunkEnd::Complete)
     }

@@ -205,3 +205,59 @@ fn a_sampled_station_with_jitter_is_recorded_and_bit_identical_across_threads() 
     assert_eq!(r["station"]["jitter_s"], 0.01);
     assert_eq!(r["station"]["overtaking"], "drop-stale");
 }
+
+#[test]
+fn a_runners_batch_gives_each_sample_the_row_it_gives_alone() {
+    use mission_sweep::rare::ImportanceLink;
+    use mission_sweep::{SampleRunner, SampleSpec};
+    let nominal = factory();
+    let tilted = SimRunnerFactory {
+        importance: Some(ImportanceLink {
+            tilt: rcp_metrics::LinkRates::new(0.5, 0.2).unwrap(),
+            forcing_horizon_s: Some(10.0),
+            defensive_alpha: 0.1,
+        }),
+        ..factory()
+    };
+    for f in [nominal, tilted] {
+        let specs: Vec<SampleSpec> = (0..27)
+            .map(|index| SampleSpec {
+                index,
+                p_a: [0.6, 0.9, 0.99][usize::try_from(index).unwrap() % 3],
+                eps_s: 0.03 * f64::from(u32::try_from(index).unwrap() % 7),
+                master_seed: 99,
+            })
+            .collect();
+        let mut runner = f.build_runner().unwrap();
+        let alone: Vec<_> = specs.iter().map(|s| runner.run(s).unwrap()).collect();
+        let mut batch = Vec::new();
+        let mut ended = 0;
+        runner
+            .run_batch(&specs, &mut batch, &mut || {
+                ended += 1;
+                std::ops::ControlFlow::Continue(())
+            })
+            .unwrap();
+        assert_eq!(ended, specs.len());
+        let rows = |results: &[mission_sweep::SampleResult]| {
+            let rows: Vec<SampleRow> = specs
+                .iter()
+                .zip(results)
+                .map(|(&spec, &result)| SampleRow { spec, result })
+                .collect();
+            bits(&rows)
+        };
+        assert_eq!(rows(&alone), rows(&batch));
+        let off: Vec<u64> = alone
+            .iter()
+            .map(|r| r.link_off_fraction.to_bits())
+            .collect();
+        let off_b: Vec<u64> = batch
+            .iter()
+            .map(|r| r.link_off_fraction.to_bits())
+            .collect();
+        assert_eq!(off, off_b);
+        let successes = alone.iter().filter(|r| r.success).count();
+        assert!(successes > 0 && successes < specs.len(), "{successes}");
+    }
+}

@@ -1,0 +1,214 @@
+//! Runs flown side by side (`Simulator::fly_batch`) are bit for bit the
+//! runs flown alone, whatever their mates: summaries, capture times and
+//! recorded trajectories, over the autonomy splits, lost-link policies,
+//! both integrators and latencies with and without corrector passes.
+
+use std::ops::ControlFlow;
+
+use commlink::{LinkTrace, MarkovLink, StartState};
+use mission_sim::integrate::Method;
+use mission_sim::{
+    Autonomy, BATCH_LANES, BatchRun, LostLinkPolicy, Mission, RunSummary, SimSettings, Simulator,
+    Trajectory,
+};
+
+/// A run's result in a form compared bit for bit (`{:?}` of an `f64`
+/// round-trips exactly).
+type Flown = (String, Vec<u64>, String);
+
+const SEED: u64 = 7;
+const RATE_HZ: f64 = 4.0;
+
+/// The samples: availabilities and latencies from a perfect link to long
+/// outages, from no delay to steps longer than the control delay (the
+/// corrector pass) and beyond; more samples than lanes, so lanes refill.
+fn samples() -> Vec<(u64, f64, f64)> {
+    let p_a = [1.0, 0.97, 0.9, 0.75, 0.5];
+    let eps_s = [0.0, 0.02, 0.1, 0.35, 0.8];
+    (0..2 * BATCH_LANES as u64 + 3)
+        .map(|i| {
+            let k = usize::try_from(i).unwrap();
+            (i, p_a[k % p_a.len()], eps_s[(k / 2) % eps_s.len()])
+        })
+        .collect()
+}
+
+fn flown(summary: &RunSummary, captures: &[f64], trajectory: &Trajectory) -> Flown {
+    (
+        format!("{summary:?}"),
+        captures.iter().map(|c| c.to_bits()).collect(),
+        format!("{:?}", trajectory.rows),
+    )
+}
+
+fn link(sim: &Simulator, p_a: f64) -> MarkovLink {
+    MarkovLink::new(
+        sim.settings().link_family.with_availability(p_a).unwrap(),
+        StartState::On,
+    )
+}
+
+fn alone(sim: &mut Simulator, samples: &[(u64, f64, f64)]) -> (Vec<Flown>, Vec<RunSummary>) {
+    samples
+        .iter()
+        .map(|&(i, p_a, eps)| {
+            let mut tr = Trajectory::new(RATE_HZ);
+            let l = link(sim, p_a);
+            let s = sim.fly_link(&l, eps, eps, SEED, i, Some(&mut tr)).unwrap();
+            (flown(&s, sim.waypoint_times_s(), &tr), s)
+        })
+        .unzip()
+}
+
+fn batch(sim: &mut Simulator, samples: &[(u64, f64, f64)]) -> Vec<Flown> {
+    let traces: Vec<LinkTrace> = samples
+        .iter()
+        .map(|&(i, p_a, _)| {
+            let mut trace = LinkTrace::default();
+            sim.sample_trace(&link(sim, p_a), SEED, i, &mut trace)
+                .unwrap();
+            trace
+        })
+        .collect();
+    let runs: Vec<BatchRun<'_>> = samples
+        .iter()
+        .zip(&traces)
+        .map(|(&(i, _, eps), trace)| BatchRun {
+            trace,
+            eps_up_s: eps,
+            eps_down_s: eps,
+            master_seed: SEED,
+            sample_index: i,
+        })
+        .collect();
+    let mut out = vec![None; runs.len()];
+    sim.fly_batch(&runs, Some(RATE_HZ), |i, summary, record| {
+        let tr = record.trajectory.expect("recorded");
+        assert!(out[i].is_none(), "run {i} ended twice");
+        out[i] = Some(flown(&summary, record.waypoint_times_s, tr));
+        ControlFlow::Continue(())
+    })
+    .unwrap();
+    out.into_iter()
+        .enumerate()
+        .map(|(i, f)| f.unwrap_or_else(|| panic!("run {i} never ended")))
+        .collect()
+}
+
+/// Alone, in a batch, in a batch of the other order and in a batch of
+/// other mates (every other sample): the same bits. Returns the runs'
+/// summaries flown alone.
+fn check(mission: &Mission, settings: SimSettings) -> Vec<RunSummary> {
+    let mut sim = Simulator::new(mission, settings).unwrap();
+    let all = samples();
+    let (want, summaries) = alone(&mut sim, &all);
+    let got = batch(&mut sim, &all);
+    for (k, (w, g)) in want.iter().zip(&got).enumerate() {
+        assert_eq!(w, g, "sample {k} of {settings:?}");
+    }
+    let reversed: Vec<_> = all.iter().rev().copied().collect();
+    let got = batch(&mut sim, &reversed);
+    for (k, g) in got.iter().enumerate() {
+        assert_eq!(&want[all.len() - 1 - k], g, "reversed {k}");
+    }
+    let odd: Vec<_> = all.iter().skip(1).step_by(2).copied().collect();
+    let got = batch(&mut sim, &odd);
+    for (k, g) in got.iter().enumerate() {
+        assert_eq!(&want[1 + 2 * k], g, "every other {k}");
+    }
+    // Some runs of the set fail and some succeed, so lanes leave at
+    // different times.
+    let successes = summaries.iter().filter(|s| s.outcome.is_success()).count();
+    assert!(successes > 0, "{settings:?}: no run succeeded");
+    summaries
+}
+
+#[test]
+fn a_batch_flies_the_paper_configuration_bit_for_bit() {
+    let mission = Mission::paper_s1();
+    let summaries = check(&mission, mission.default_settings());
+    // The set has failures (lanes leave early), steps longer than the
+    // control delay (corrector passes), rejected steps and steps redone to
+    // end on an event.
+    assert!(summaries.iter().any(|s| !s.outcome.is_success()));
+    assert!(summaries.iter().any(|s| s.corrector_passes > 0));
+    assert!(summaries.iter().any(|s| s.steps_rejected > 0));
+    assert!(summaries.iter().any(|s| s.steps_redone > 0));
+}
+
+#[test]
+fn a_batch_flies_every_split_and_policy_bit_for_bit() {
+    let mission = Mission::paper_s2();
+    let base = mission.default_settings();
+    for (autonomy, lost_link) in [
+        (Autonomy::RemotePilot, LostLinkPolicy::LevelHold),
+        (Autonomy::RemotePilot, LostLinkPolicy::HoldLast),
+        (Autonomy::RemoteAutopilot, LostLinkPolicy::ZeroCommands),
+        (Autonomy::Onboard, LostLinkPolicy::ZeroCommands),
+    ] {
+        let settings = SimSettings {
+            autonomy,
+            lost_link,
+            ..base
+        };
+        check(&mission, settings);
+    }
+}
+
+#[test]
+fn a_batch_of_rk4_runs_is_bit_for_bit() {
+    let mission = Mission::paper_s1();
+    let settings = SimSettings {
+        method: Method::Rk4 { h_s: 0.01 },
+        ..mission.default_settings()
+    };
+    check(&mission, settings);
+}
+
+#[test]
+fn a_bad_latency_is_refused_before_any_run() {
+    let mission = Mission::paper_s1();
+    let mut sim = Simulator::new(&mission, mission.default_settings()).unwrap();
+    let trace = LinkTrace::from_switches(true, vec![], 200.0).unwrap();
+    let run = |eps: f64| BatchRun {
+        trace: &trace,
+        eps_up_s: eps,
+        eps_down_s: 0.1,
+        master_seed: 0,
+        sample_index: 0,
+    };
+    let mut flown = 0;
+    let err = sim
+        .fly_batch(&[run(0.1), run(f64::NAN)], None, |_, _, _| {
+            flown += 1;
+            ControlFlow::Continue(())
+        })
+        .unwrap_err();
+    assert!(err.to_string().contains("eps_up_s"), "{err}");
+    assert_eq!(flown, 0);
+}
+
+#[test]
+fn a_batch_told_to_stop_starts_no_further_run() {
+    let mission = Mission::paper_s1();
+    let mut sim = Simulator::new(&mission, mission.default_settings()).unwrap();
+    let trace = LinkTrace::from_switches(true, vec![], 200.0).unwrap();
+    let runs: Vec<BatchRun<'_>> = (0..3 * BATCH_LANES as u64)
+        .map(|i| BatchRun {
+            trace: &trace,
+            eps_up_s: 0.01 * f64::from(u32::try_from(i).unwrap()),
+            eps_down_s: 0.0,
+            master_seed: 0,
+            sample_index: i,
+        })
+        .collect();
+    let mut ended = Vec::new();
+    sim.fly_batch(&runs, None, |i, _, _| {
+        ended.push(i);
+        ControlFlow::Break(())
+    })
+    .unwrap();
+    // The runs in the lanes when the first ended finish; no other starts.
+    assert!(!ended.is_empty() && ended.len() <= BATCH_LANES, "{ended:?}");
+    assert!(ended.iter().all(|&i| i < BATCH_LANES), "{ended:?}");
+}
