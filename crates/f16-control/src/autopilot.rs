@@ -11,7 +11,7 @@
 use std::f64::consts::PI;
 
 use f16_dynamics::math::atan2_of;
-use f16_dynamics::real::Real;
+use f16_dynamics::real::{Lanes, Real};
 use f16_dynamics::{NUM_STATES, StateTrig, StateVector, idx};
 
 use crate::lowlevel::References;
@@ -36,6 +36,26 @@ pub trait Autopilot {
         self.references(x)
     }
 
+    /// [`Autopilot::references_with_trig`] of a batch's runs: lane `i` of
+    /// `x` (sines and cosines `trig`) flown by `modes[i]`, autopilots of
+    /// one kind each in its own mode. Lane `i` of the result must be, bit
+    /// for bit, what `modes[i]` returns for that lane alone; a `None` lane
+    /// is not needed and its value is unspecified. The default calls
+    /// [`Autopilot::references_with_trig`] lane by lane; an autopilot
+    /// written over [`Real`] (as [`WaypointAutopilotSettings::references`])
+    /// computes every lane in one pass of vector instructions.
+    #[inline(always)]
+    fn references_lanes<const W: usize>(
+        modes: &[Option<&Self>; W],
+        x: &[Lanes<W>; NUM_STATES],
+        trig: &StateTrig<Lanes<W>>,
+    ) -> References<Lanes<W>>
+    where
+        Self: Sized,
+    {
+        lane_by_lane(modes, x, trig)
+    }
+
     /// Updates the discrete mode at time `t_s` (s) from state `x`; returns
     /// `true` if the mode changed (a discontinuity of the references).
     fn advance(&mut self, t_s: f64, x: &StateVector) -> bool;
@@ -45,6 +65,28 @@ pub trait Autopilot {
 
     /// Returns to the initial mode.
     fn reset(&mut self);
+}
+
+/// [`Autopilot::references_lanes`] lane by lane: `modes[i]`'s
+/// [`Autopilot::references_with_trig`] at lane `i` (0 in a `None` lane).
+#[inline(always)]
+fn lane_by_lane<A: Autopilot, const W: usize>(
+    modes: &[Option<&A>; W],
+    x: &[Lanes<W>; NUM_STATES],
+    trig: &StateTrig<Lanes<W>>,
+) -> References<Lanes<W>> {
+    let mut out = References::<Lanes<W>>::default();
+    for (i, mode) in modes.iter().enumerate() {
+        if let Some(mode) = mode {
+            let xi: StateVector = std::array::from_fn(|k| x[k].0[i]);
+            let r = mode.references_with_trig(&xi, &trig.lane(i));
+            out.nz_g.0[i] = r.nz_g;
+            out.ps_radps.0[i] = r.ps_radps;
+            out.ny_r.0[i] = r.ny_r;
+            out.throttle.0[i] = r.throttle;
+        }
+    }
+    out
 }
 
 /// A waypoint: east, north and altitude in ft.
@@ -154,21 +196,42 @@ pub fn wrap_to_pi(a: f64) -> f64 {
 #[must_use]
 pub fn wrap_to_pi_of<T: Real>(a: T) -> T {
     const TAU: f64 = 2.0 * PI;
-    let zero = T::splat(0.0);
-    // `a.rem_euclid(TAU)` without its `fmod` call on `(-TAU, TAU)`, where
-    // `a % TAU == a` exactly: the same bits, `-0.0` included.
-    let r = T::choose(
-        a.ge(zero) & a.lt(T::splat(TAU)),
-        || a,
-        || {
-            T::choose(
-                a.gt(T::splat(-TAU)) & a.lt(zero),
-                || a + TAU,
-                || a.map(|v| v.rem_euclid(TAU)),
-            )
-        },
-    );
+    let r = rem_euclid_tau(a);
     T::select(r.gt(T::splat(PI)), r - TAU, r)
+}
+
+/// Below this many turns, [`rem_euclid_tau`] reduces without `fmod`.
+const EXACT_TURNS: f64 = 64.0;
+
+/// `a.rem_euclid(2 pi)` of each lane, the same bits. Below
+/// [`EXACT_TURNS`] turns the remainder of `|a|` is `fmod`'s long division
+/// written out: `2 pi 2^k` is subtracted for `k = 5, .., 0` wherever it
+/// fits, and each subtraction is exact (Sterbenz's lemma: `s <= r < 2 s`),
+/// so the result is the exact remainder `fmod` returns; then `a`'s sign
+/// (`a` itself within one turn, `-0.0` included), and `+ 2 pi` where
+/// negative, as `rem_euclid`. Written with selects only, so a batch's lanes
+/// compute it in vector instructions (an `fmod` call per lane costs more
+/// than the rest of the guidance law); lanes beyond, infinite or NaN call
+/// `rem_euclid`.
+#[inline(always)]
+fn rem_euclid_tau<T: Real>(a: T) -> T {
+    const TAU: f64 = 2.0 * PI;
+    let zero = T::splat(0.0);
+    let m = a.abs();
+    let mut r = m;
+    let mut s = EXACT_TURNS / 2.0 * TAU;
+    while s >= TAU {
+        r = T::select(r.ge(T::splat(s)), r - s, r);
+        s /= 2.0;
+    }
+    let f = T::select(m.lt(T::splat(TAU)), a, T::select(a.lt(zero), -r, r));
+    let e = T::select(f.lt(zero), f + TAU, f);
+    let near = m.lt(T::splat(EXACT_TURNS * TAU));
+    if T::all(near) {
+        e
+    } else {
+        T::select(near, e, a.map(|v| v.rem_euclid(TAU)))
+    }
 }
 
 /// Degrees to radians as `deg * (pi / 180)`.
@@ -293,6 +356,7 @@ impl WaypointAutopilot {
     }
 
     /// The waypoint this autopilot flies to now, or that its task is done.
+    #[inline]
     #[must_use]
     pub fn target(&self) -> WaypointTarget {
         // `waypoints` is never empty (see `new`).
@@ -487,6 +551,27 @@ impl Autopilot for WaypointAutopilot {
     /// [`StateTrig::new`]`(x)`), without computing the sines and cosines.
     fn references_with_trig(&self, x: &StateVector, trig: &StateTrig) -> References {
         self.references_impl(x, trig)
+    }
+
+    /// Every lane in one pass of [`WaypointAutopilotSettings::references`]
+    /// where the lanes' settings agree (lane by lane otherwise).
+    #[inline(always)]
+    fn references_lanes<const W: usize>(
+        modes: &[Option<&Self>; W],
+        x: &[Lanes<W>; NUM_STATES],
+        trig: &StateTrig<Lanes<W>>,
+    ) -> References<Lanes<W>> {
+        let Some(first) = modes.iter().flatten().next() else {
+            return References::default();
+        };
+        if modes.iter().flatten().any(|m| m.settings != first.settings) {
+            return lane_by_lane(modes, x, trig);
+        }
+        // A lane not needed flies the first lane's target.
+        let targets: [WaypointTarget; W] =
+            std::array::from_fn(|i| modes[i].unwrap_or(first).target());
+        let target = WaypointTarget::from_runs(|i| targets[i]);
+        first.settings.references(&target, x, trig)
     }
 
     fn advance(&mut self, t_s: f64, x: &StateVector) -> bool {

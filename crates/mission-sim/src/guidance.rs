@@ -2,7 +2,8 @@
 //! as one through [`ModalAutopilot`].
 
 use f16_control::{Autopilot, AutopilotError, References, Waypoint, WaypointAutopilot};
-use f16_dynamics::{StateTrig, StateVector};
+use f16_dynamics::real::Lanes;
+use f16_dynamics::{NUM_STATES, StateTrig, StateVector};
 
 /// A guidance law indexed by mode: the seam for user autopilots.
 ///
@@ -22,6 +23,35 @@ pub trait Guidance {
     fn references_with_trig(&self, target: usize, x: &StateVector, trig: &StateTrig) -> References {
         let _ = trig;
         self.references(target, x)
+    }
+
+    /// [`Guidance::references_with_trig`] of a batch's runs: lane `i` of
+    /// `x` (sines and cosines `trig`) flying to `targets[i]`. Lane `i` of
+    /// the result must be, bit for bit, what `references_with_trig` returns
+    /// for that lane alone; a `None` lane is not needed and its value is
+    /// unspecified. The default calls `references_with_trig` lane by lane.
+    #[inline(always)]
+    fn references_lanes<const W: usize>(
+        &self,
+        targets: &[Option<usize>; W],
+        x: &[Lanes<W>; NUM_STATES],
+        trig: &StateTrig<Lanes<W>>,
+    ) -> References<Lanes<W>>
+    where
+        Self: Sized,
+    {
+        let mut out = References::<Lanes<W>>::default();
+        for (i, target) in targets.iter().enumerate() {
+            if let Some(target) = *target {
+                let xi: StateVector = std::array::from_fn(|k| x[k].0[i]);
+                let r = self.references_with_trig(target, &xi, &trig.lane(i));
+                out.nz_g.0[i] = r.nz_g;
+                out.ps_radps.0[i] = r.ps_radps;
+                out.ny_r.0[i] = r.ny_r;
+                out.throttle.0[i] = r.throttle;
+            }
+        }
+        out
     }
 }
 
@@ -72,6 +102,19 @@ impl<A: Autopilot> Guidance for ModalAutopilot<A> {
     fn references_with_trig(&self, target: usize, x: &StateVector, trig: &StateTrig) -> References {
         let k = target.min(self.modes.len() - 1);
         self.modes[k].references_with_trig(x, trig)
+    }
+
+    /// The modes' [`Autopilot::references_lanes`].
+    #[inline(always)]
+    fn references_lanes<const W: usize>(
+        &self,
+        targets: &[Option<usize>; W],
+        x: &[Lanes<W>; NUM_STATES],
+        trig: &StateTrig<Lanes<W>>,
+    ) -> References<Lanes<W>> {
+        let last = self.modes.len() - 1;
+        let modes = targets.map(|t| t.map(|t| &self.modes[t.min(last)]));
+        A::references_lanes(&modes, x, trig)
     }
 }
 

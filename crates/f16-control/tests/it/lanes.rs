@@ -133,3 +133,109 @@ fn the_autopilot_flies_the_law_at_its_target() {
         ap.set_target(1, 10.0);
     }
 }
+
+/// [`Autopilot::references_lanes`] of waypoint autopilots in different
+/// modes (one lane not needed): the waypoint law in one pass, and lane by
+/// lane where one lane's settings differ; either way each needed lane has
+/// the bits of its autopilot alone.
+#[test]
+fn autopilots_in_lanes_give_each_modes_bits() {
+    let waypoints = vec![
+        Waypoint::new(-5000.0, 7500.0, 3800.0),
+        Waypoint::new(2000.0, 9000.0, 4200.0),
+    ];
+    let settings = WaypointAutopilotSettings::default();
+    let mode = |k: usize, s: WaypointAutopilotSettings| {
+        let mut ap = WaypointAutopilot::new(waypoints.clone(), s).unwrap();
+        ap.set_target(k, 1.0);
+        ap
+    };
+    let xs: [[f64; NUM_STATES]; 4] = std::array::from_fn(|i| {
+        let f = i as f64;
+        [
+            540.0 + 5.0 * f,
+            0.05,
+            0.01,
+            0.3 - 0.2 * f,
+            0.04,
+            1.0 + 2.0 * f,
+            0.1,
+            0.02,
+            -0.01,
+            200.0 * f,
+            -300.0,
+            3500.0 + 400.0 * f,
+            30.0,
+        ]
+    });
+    let xl: [Lanes<4>; NUM_STATES] = std::array::from_fn(|k| Lanes::from_fn(|i| xs[i][k]));
+    let trig = StateTrig::new(&xl);
+    let slower = WaypointAutopilotSettings {
+        airspeed_ftps: 500.0,
+        ..settings
+    };
+    for last in [settings, slower] {
+        let aps = [
+            mode(0, settings),
+            mode(1, settings),
+            mode(2, settings),
+            mode(2, last),
+        ];
+        let modes = [Some(&aps[0]), None, Some(&aps[2]), Some(&aps[3])];
+        let many = WaypointAutopilot::references_lanes(&modes, &xl, &trig);
+        for (i, ap) in modes.iter().enumerate() {
+            let Some(ap) = ap else { continue };
+            let want = ap.references(&xs[i]);
+            let got = many.to_array().map(|v| v.lane(i));
+            assert_eq!(got.map(key), want.to_array().map(key), "lane {i}");
+        }
+    }
+}
+
+/// The benchmark's wrap as `rem_euclid`, the reference of
+/// [`f16_control::autopilot::wrap_to_pi_of`]'s bits.
+fn wrap_by_fmod(a: f64) -> f64 {
+    let tau = 2.0 * std::f64::consts::PI;
+    let r = a.rem_euclid(tau);
+    if r > std::f64::consts::PI { r - tau } else { r }
+}
+
+/// Angles of many turns, at and next to multiples of 2 pi (where `fmod`'s
+/// remainder is 0 or a few ulps), at the 64-turn boundary of the exact
+/// reduction, and zeros, infinities and NaN.
+fn angles() -> impl Strategy<Value = f64> {
+    let tau = 2.0 * std::f64::consts::PI;
+    prop_oneof![
+        -1000.0f64..1000.0,
+        (-130i32..130, -3i64..=3).prop_map(move |(k, ulps)| {
+            let a = f64::from(k) * tau;
+            f64::from_bits(a.to_bits().wrapping_add_signed(ulps))
+        }),
+        (-2i64..=2)
+            .prop_map(move |ulps| f64::from_bits((64.0 * tau).to_bits().wrapping_add_signed(ulps))),
+        prop::sample::select(vec![
+            0.0,
+            -0.0,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            1e300
+        ]),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// One angle alone and four side by side: `fmod`'s bits.
+    #[test]
+    fn the_heading_wrap_has_fmods_bits(a in proptest::array::uniform4(angles())) {
+        use f16_control::autopilot::wrap_to_pi_of;
+        let many = wrap_to_pi_of(Lanes(a));
+        for (i, &ai) in a.iter().enumerate() {
+            let want = key(wrap_by_fmod(ai));
+            prop_assert_eq!(key(wrap_to_pi_of(ai)), want, "{} alone", ai);
+            prop_assert_eq!(key(many.lane(i)), want, "{} in lane {}", ai, i);
+        }
+    }
+}

@@ -77,7 +77,79 @@ pub(crate) struct ContinuousStation<'a, G> {
     pub(crate) sat: &'a [Sat; 4],
 }
 
+/// What the continuous station's command at one instant reads besides its
+/// law ([`ContinuousStation::view`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum StationView {
+    /// No delay: the law at the current state, towards the current target.
+    Undelayed {
+        /// The current target.
+        target: usize,
+    },
+    /// Remote piloting before the station's first command arrives
+    /// (`t < eps_up`): its command at 0.
+    First,
+    /// The telemetry of `sigma = t - D` (the initial state before 0),
+    /// towards the target the station sees then.
+    Delayed {
+        /// The station's target.
+        target: usize,
+        /// The aircraft state at `sigma`.
+        xs: StateVector,
+        /// The integrators at `sigma`.
+        es: [f64; N_INTEGRATORS],
+    },
+}
+
+impl StationView {
+    /// The guidance law's references the command needs: towards which
+    /// target at the current state, or at which delayed state.
+    #[inline]
+    pub(crate) const fn asks(&self) -> (Option<usize>, Option<(usize, &StateVector)>) {
+        match self {
+            Self::Undelayed { target } => (Some(*target), None),
+            Self::First => (None, None),
+            Self::Delayed { target, xs, .. } => (None, Some((*target, xs))),
+        }
+    }
+}
+
 impl<G: Guidance> ContinuousStation<'_, G> {
+    /// What the command at `t` reads: the delayed telemetry from the
+    /// history, or that none is needed.
+    #[inline]
+    pub(crate) fn view(&self, t: f64) -> StationView {
+        let Delays { eps_up_s, d_s, .. } = *self.delays;
+        if d_s <= 0.0 {
+            return StationView::Undelayed {
+                target: self.targets.now,
+            };
+        }
+        let remote_pilot = self.plant.settings.autonomy == Autonomy::RemotePilot;
+        if remote_pilot && t - eps_up_s < 0.0 {
+            return StationView::First;
+        }
+        let sigma = t - d_s;
+        let (xs, es) = if sigma < 0.0 {
+            let dy0 = self.pre.dy0;
+            (
+                self.plant.x0,
+                [sigma * dy0[0], sigma * dy0[1], sigma * dy0[2]],
+            )
+        } else {
+            let mut buf = [0.0; AIRCRAFT_AND_INTEGRATORS];
+            self.hist.read(sigma, &mut buf);
+            let mut xs = [0.0; NUM_STATES];
+            xs.copy_from_slice(&buf[..NUM_STATES]);
+            (xs, integrators(&buf))
+        };
+        StationView::Delayed {
+            target: self.targets.delayed,
+            xs,
+            es,
+        }
+    }
+
     /// The continuous station's command at `(t, y)` (aircraft part `x`,
     /// its trigonometry `trig`) with the references it flew and the
     /// unsaturated command.
@@ -89,50 +161,51 @@ impl<G: Guidance> ContinuousStation<'_, G> {
         x: &StateVector,
         trig: &StateTrig,
     ) -> (ControlVector, References, ControlVector) {
-        let Delays {
-            eps_up_s,
-            eps_down_s,
-            d_s,
-        } = *self.delays;
+        let view = self.view(t);
+        let guidance = &self.plant.guidance;
+        let refs = match view.asks() {
+            (Some(target), _) => guidance.references_with_trig(target, x, trig),
+            (None, Some((target, xs))) => guidance.references(target, xs),
+            (None, None) => References::default(),
+        };
+        self.command_from(&view, y, x, refs)
+    }
+
+    /// The command of `view` at `y` (aircraft part `x`), `refs` being the
+    /// guidance law's references it asks for ([`StationView::asks`]), with
+    /// the references flown and the unsaturated command.
+    #[inline]
+    pub(crate) fn command_from(
+        &self,
+        view: &StationView,
+        y: &SimState,
+        x: &StateVector,
+        refs: References,
+    ) -> (ControlVector, References, ControlVector) {
         let plant = self.plant;
         let pre = self.pre;
-        let guidance = &plant.guidance;
-        let remote_pilot = plant.settings.autonomy == Autonomy::RemotePilot;
-        if d_s <= 0.0 {
-            let refs = guidance.references_with_trig(self.targets.now, x, trig);
-            let i = integrators(y);
-            let (u, v) = saturated_law(plant, self.sat, x, &i, &refs);
-            return (u, refs, v);
-        }
-        let sigma = t - d_s;
-        if remote_pilot && t - eps_up_s < 0.0 {
-            // Before the station's first command arrives: its command at 0.
-            return (pre.c0, pre.ref0, NO_LAW);
-        }
-        let (xs, es) = if sigma < 0.0 {
-            let dy0 = pre.dy0;
-            (plant.x0, [sigma * dy0[0], sigma * dy0[1], sigma * dy0[2]])
-        } else {
-            let mut buf = [0.0; AIRCRAFT_AND_INTEGRATORS];
-            self.hist.read(sigma, &mut buf);
-            let mut xs = [0.0; NUM_STATES];
-            xs.copy_from_slice(&buf[..NUM_STATES]);
-            (xs, integrators(&buf))
-        };
-        let refs = guidance.references(self.targets.delayed, &xs);
-        if remote_pilot {
-            // e(s) = E(sigma) - E(-eps_down), E(s) = s dy0 before 0.
-            let off = -eps_down_s;
-            let dy0 = pre.dy0;
-            let e = [
-                es[0] - off * dy0[0],
-                es[1] - off * dy0[1],
-                es[2] - off * dy0[2],
-            ];
-            let (u, v) = saturated_law(plant, self.sat, &xs, &e, &refs);
-            (u, refs, v)
-        } else {
-            ([0.0; 4], refs, NO_LAW)
+        match view {
+            StationView::Undelayed { .. } => {
+                let i = integrators(y);
+                let (u, v) = saturated_law(plant, self.sat, x, &i, &refs);
+                (u, refs, v)
+            }
+            StationView::First => (pre.c0, pre.ref0, NO_LAW),
+            StationView::Delayed { xs, es, .. } => {
+                if plant.settings.autonomy != Autonomy::RemotePilot {
+                    return ([0.0; 4], refs, NO_LAW);
+                }
+                // e(s) = E(sigma) - E(-eps_down), E(s) = s dy0 before 0.
+                let off = -self.delays.eps_down_s;
+                let dy0 = pre.dy0;
+                let e = [
+                    es[0] - off * dy0[0],
+                    es[1] - off * dy0[1],
+                    es[2] - off * dy0[2],
+                ];
+                let (u, v) = saturated_law(plant, self.sat, xs, &e, &refs);
+                (u, refs, v)
+            }
         }
     }
 }

@@ -6,10 +6,12 @@
 use std::ops::ControlFlow;
 
 use commlink::{LinkTrace, MarkovLink, StartState};
+use f16_control::References;
+use f16_dynamics::StateVector;
 use mission_sim::integrate::Method;
 use mission_sim::{
-    Autonomy, BATCH_LANES, BatchRun, LostLinkPolicy, Mission, RunSummary, SimSettings, Simulator,
-    Trajectory,
+    Autonomy, BATCH_LANES, BatchRun, Guidance, LostLinkPolicy, Mission, ModalAutopilot, RunSummary,
+    SimSettings, Simulator, Trajectory, WaypointGuidance,
 };
 
 /// A run's result in a form compared bit for bit (`{:?}` of an `f64`
@@ -41,14 +43,17 @@ fn flown(summary: &RunSummary, captures: &[f64], trajectory: &Trajectory) -> Flo
     )
 }
 
-fn link(sim: &Simulator, p_a: f64) -> MarkovLink {
+fn link<G: Guidance>(sim: &Simulator<G>, p_a: f64) -> MarkovLink {
     MarkovLink::new(
         sim.settings().link_family.with_availability(p_a).unwrap(),
         StartState::On,
     )
 }
 
-fn alone(sim: &mut Simulator, samples: &[(u64, f64, f64)]) -> (Vec<Flown>, Vec<RunSummary>) {
+fn alone<G: Guidance>(
+    sim: &mut Simulator<G>,
+    samples: &[(u64, f64, f64)],
+) -> (Vec<Flown>, Vec<RunSummary>) {
     samples
         .iter()
         .map(|&(i, p_a, eps)| {
@@ -60,7 +65,7 @@ fn alone(sim: &mut Simulator, samples: &[(u64, f64, f64)]) -> (Vec<Flown>, Vec<R
         .unzip()
 }
 
-fn batch(sim: &mut Simulator, samples: &[(u64, f64, f64)]) -> Vec<Flown> {
+fn batch<G: Guidance>(sim: &mut Simulator<G>, samples: &[(u64, f64, f64)]) -> Vec<Flown> {
     let traces: Vec<LinkTrace> = samples
         .iter()
         .map(|&(i, p_a, _)| {
@@ -99,20 +104,25 @@ fn batch(sim: &mut Simulator, samples: &[(u64, f64, f64)]) -> Vec<Flown> {
 /// other mates (every other sample): the same bits. Returns the runs'
 /// summaries flown alone.
 fn check(mission: &Mission, settings: SimSettings) -> Vec<RunSummary> {
-    let mut sim = Simulator::new(mission, settings).unwrap();
+    check_with(&mut Simulator::new(mission, settings).unwrap())
+}
+
+/// [`check`] of a simulator with any guidance law.
+fn check_with<G: Guidance>(sim: &mut Simulator<G>) -> Vec<RunSummary> {
+    let settings = *sim.settings();
     let all = samples();
-    let (want, summaries) = alone(&mut sim, &all);
-    let got = batch(&mut sim, &all);
+    let (want, summaries) = alone(sim, &all);
+    let got = batch(sim, &all);
     for (k, (w, g)) in want.iter().zip(&got).enumerate() {
         assert_eq!(w, g, "sample {k} of {settings:?}");
     }
     let reversed: Vec<_> = all.iter().rev().copied().collect();
-    let got = batch(&mut sim, &reversed);
+    let got = batch(sim, &reversed);
     for (k, g) in got.iter().enumerate() {
         assert_eq!(&want[all.len() - 1 - k], g, "reversed {k}");
     }
     let odd: Vec<_> = all.iter().skip(1).step_by(2).copied().collect();
-    let got = batch(&mut sim, &odd);
+    let got = batch(sim, &odd);
     for (k, g) in got.iter().enumerate() {
         assert_eq!(&want[1 + 2 * k], g, "every other {k}");
     }
@@ -152,6 +162,34 @@ fn a_batch_flies_every_split_and_policy_bit_for_bit() {
             ..base
         };
         check(&mission, settings);
+    }
+}
+
+/// A guidance law of the user's own, with `references` only: the waypoint
+/// law behind it, so its runs are the benchmark's; in a batch its
+/// references come from `Guidance::references_lanes`'s default, lane by
+/// lane.
+struct OwnGuidance(WaypointGuidance);
+
+impl Guidance for OwnGuidance {
+    fn references(&self, target: usize, x: &StateVector) -> References {
+        self.0.references(target, x)
+    }
+}
+
+#[test]
+fn a_batch_of_a_guidance_law_without_lanes_is_bit_for_bit() {
+    let mission = Mission::paper_s1();
+    let settings = mission.default_settings();
+    let mut ap = mission.autopilot;
+    ap.capture_range_ft = mission.capture_range_ft;
+    let law = ModalAutopilot::waypoint(&mission.waypoints, ap).unwrap();
+    let mut own = Simulator::with_guidance(&mission, settings, OwnGuidance(law)).unwrap();
+    let summaries = check_with(&mut own);
+    let mut benchmark = Simulator::new(&mission, settings).unwrap();
+    let (_, want) = alone(&mut benchmark, &samples());
+    for (k, (got, want)) in summaries.iter().zip(&want).enumerate() {
+        assert_eq!(format!("{got:?}"), format!("{want:?}"), "sample {k}");
     }
 }
 
