@@ -4,6 +4,7 @@
 //! stops.
 //!
 //! This file composes the parts below it, which know nothing of it: the
+//! control side (`control.rs`), the
 //! state layout (`state.rs`), the link's state and lost-link policies
 //! (`link.rs`), the saturation modes and switch search (`saturation.rs`),
 //! the continuous station's command (`continuous_station.rs`), the sampled
@@ -18,21 +19,18 @@
 
 use f16_control::References;
 use f16_dynamics::real::Lanes;
-use f16_dynamics::{ControlVector, Derivatives, NUM_CONTROLS, NUM_STATES, StateTrig, StateVector};
+use f16_dynamics::{ControlVector, Derivatives, NUM_CONTROLS, NUM_STATES, StateTrig};
 
-use super::continuous_station::{ContinuousStation, Delays, PreHistory, StationView, Targets};
+use super::continuous_station::{Delays, PreHistory, Targets};
+use super::control::{Control, Plan, answer_lanes};
 use super::history::History;
-use super::link::{LinkState, LostLinkHold, PilotCommand};
+use super::link::{LinkState, LostLinkHold};
 use super::plant::Plant;
 use super::sampled_station::{CommandFrame, Onboard, TELEMETRY, telemetry_frame};
 use super::saturation::{
-    NO_LAW, SAT_HYSTERESIS, Sat, Switch, SwitchSearch, classify, locate_crossing, past_boundary,
-    saturated_law,
+    SAT_HYSTERESIS, Sat, Switch, SwitchSearch, classify, locate_crossing, past_boundary,
 };
-use super::state::{
-    FALLBACK_INTEGRATORS, INTEGRATORS, N_INTEGRATORS, Now, aircraft, fallback_integrators,
-    integrators,
-};
+use super::state::{FALLBACK_INTEGRATORS, INTEGRATORS, N_INTEGRATORS, Now, aircraft, integrators};
 use crate::integrate::Segment;
 use crate::{Autonomy, Guidance, SIM_STATES, SimState};
 
@@ -72,99 +70,6 @@ pub(crate) struct Aux {
     pub(crate) v: ControlVector,
 }
 
-/// The control side of the right-hand side (see [`Rhs::control`]).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Control {
-    /// The applied command.
-    pub(crate) u: ControlVector,
-    /// The references flown.
-    pub(crate) refs: References,
-    /// The references the integrators run on.
-    pub(crate) int_refs: References,
-    /// The on-board fallback's references, when it acts.
-    pub(crate) fallback: Option<References>,
-    /// The unsaturated command of the law that produced `u` ([`NO_LAW`]
-    /// where none acts).
-    pub(crate) v: ControlVector,
-}
-
-/// The station's side of a [`Plan`].
-#[derive(Debug, Clone, Copy)]
-pub(crate) enum Station {
-    /// The sampled station: the command frame the receiver holds.
-    Frame,
-    /// The continuous station's command and what it reads.
-    Continuous(StationView),
-}
-
-/// The branch the control side takes at one evaluation and what it reads
-/// ([`Rhs::plan`]): the guidance law's references it needs are computed
-/// apart ([`Plan::asks`]), for one run or over a batch's lanes, and
-/// [`Rhs::control_from`] finishes it.
-#[derive(Debug, Clone, Copy)]
-pub(crate) enum Plan {
-    /// The autopilot on board, towards the current target.
-    Onboard {
-        /// The current target.
-        target: usize,
-    },
-    /// The station's command arrives. Under remote piloting with a delay,
-    /// the station's integrators run on the references towards
-    /// `int_target` at the current state (where they are needed).
-    Station {
-        /// The station's command.
-        station: Station,
-        /// The integrators' target at the current state.
-        int_target: Option<usize>,
-    },
-    /// Remote autopilot, no command arriving: the on-board hold.
-    AutopilotHold,
-    /// Remote pilot, no command arriving: the on-board hold, the station's
-    /// integrators on the references towards `int_target` at the current
-    /// state (where they are needed).
-    PilotHold {
-        /// The integrators' target at the current state.
-        int_target: Option<usize>,
-    },
-}
-
-impl Plan {
-    /// The guidance law's references the plan needs: towards which target
-    /// at the current state, and towards which target at which delayed
-    /// state (at most one of each).
-    #[inline]
-    pub(crate) const fn asks(&self) -> (Option<usize>, Option<(usize, &StateVector)>) {
-        match self {
-            Self::Onboard { target } => (Some(*target), None),
-            Self::Station {
-                station: Station::Continuous(view),
-                int_target,
-            } => {
-                let (now, delayed) = view.asks();
-                // Without a delay the station asks for the current state
-                // and the integrators do not (see `Rhs::plan`).
-                (if now.is_some() { now } else { *int_target }, delayed)
-            }
-            Self::Station {
-                station: Station::Frame,
-                int_target,
-            }
-            | Self::PilotHold { int_target } => (*int_target, None),
-            Self::AutopilotHold => (None, None),
-        }
-    }
-}
-
-/// The guidance law's answers to a [`Plan`] (where it asked; unspecified
-/// elsewhere).
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct Answers {
-    /// At the current state.
-    pub(crate) now: References,
-    /// At the station's delayed state.
-    pub(crate) delayed: References,
-}
-
 /// The right-hand side with everything it reads.
 pub(crate) struct Rhs<'a, G> {
     /// The plant.
@@ -176,235 +81,6 @@ pub(crate) struct Rhs<'a, G> {
 }
 
 impl<G: Guidance> Rhs<'_, G> {
-    /// The LQR inner loop's command with the saturation modes of the
-    /// context applied, and the unsaturated command. Inside the limits this
-    /// is bit-identical to `LowLevelController::control`.
-    #[inline]
-    pub(crate) fn law(
-        &self,
-        x: &StateVector,
-        integrators: &[f64; N_INTEGRATORS],
-        refs: &References,
-    ) -> (ControlVector, ControlVector) {
-        saturated_law(self.plant, &self.ctx.sat, x, integrators, refs)
-    }
-
-    /// What the station's command at `t` reads: its held frame, or the
-    /// continuous station's view.
-    #[inline]
-    fn station_view(&self, t: f64) -> Station {
-        match self.ctx.frame {
-            Some(_) => Station::Frame,
-            None => Station::Continuous(self.continuous().view(t)),
-        }
-    }
-
-    /// The continuous station in the current context.
-    #[inline]
-    fn continuous(&self) -> ContinuousStation<'_, G> {
-        let c = self.ctx;
-        ContinuousStation {
-            plant: self.plant,
-            hist: self.hist,
-            delays: &c.delays,
-            pre: &c.pre,
-            targets: &c.targets,
-            sat: &c.sat,
-        }
-    }
-
-    /// The command the station's side would have applied at `t` on a
-    /// perfect link: surfaces and throttle (remote piloting) or references
-    /// (remote autopilot), with the unsaturated command.
-    #[inline]
-    pub(crate) fn station(
-        &self,
-        t: f64,
-        y: &SimState,
-        x: &StateVector,
-        trig: &StateTrig,
-    ) -> (ControlVector, References, ControlVector) {
-        match &self.ctx.frame {
-            Some(f) => (f.u, f.refs, NO_LAW),
-            None => self.continuous().command(t, y, x, trig),
-        }
-    }
-
-    /// The station's command of `station` at `y` from the guidance law's
-    /// answers `answers`.
-    #[inline]
-    fn station_from(
-        &self,
-        station: &Station,
-        y: &SimState,
-        x: &StateVector,
-        answers: &Answers,
-    ) -> (ControlVector, References, ControlVector) {
-        match (station, &self.ctx.frame) {
-            (Station::Continuous(view), _) => {
-                let refs = match view {
-                    StationView::Delayed { .. } => answers.delayed,
-                    _ => answers.now,
-                };
-                self.continuous().command_from(view, y, x, refs)
-            }
-            (Station::Frame, Some(f)) => (f.u, f.refs, NO_LAW),
-            (Station::Frame, None) => unreachable!("a frame's plan without a frame"),
-        }
-    }
-
-    /// The branch of the control side at time `t` and what it reads (see
-    /// [`Plan`]); with `need_int_refs` false (a probe of `v` only) the
-    /// remote pilot's integrator references are not asked for.
-    #[inline]
-    pub(crate) fn plan(&self, t: f64, need_int_refs: bool) -> Plan {
-        let c = self.ctx;
-        match self.plant.settings.autonomy {
-            Autonomy::Onboard => Plan::Onboard {
-                target: c.targets.now,
-            },
-            Autonomy::RemoteAutopilot if c.link.ok => Plan::Station {
-                station: self.station_view(t),
-                int_target: None,
-            },
-            Autonomy::RemoteAutopilot => Plan::AutopilotHold,
-            Autonomy::RemotePilot => {
-                let int_target =
-                    if (c.delays.d_s <= 0.0 && c.link.ok) || c.frame.is_some() || !need_int_refs {
-                        None
-                    } else {
-                        Some(c.targets.now)
-                    };
-                if c.link.ok {
-                    Plan::Station {
-                        station: self.station_view(t),
-                        int_target,
-                    }
-                } else {
-                    Plan::PilotHold { int_target }
-                }
-            }
-        }
-    }
-
-    /// The guidance law's answers to `plan` for one run at `x` (sines and
-    /// cosines `trig`).
-    #[inline]
-    fn answer(&self, plan: &Plan, x: &StateVector, trig: &StateTrig) -> Answers {
-        let g = &self.plant.guidance;
-        let (now, delayed) = plan.asks();
-        Answers {
-            now: now.map_or_else(References::default, |k| g.references_with_trig(k, x, trig)),
-            delayed: delayed.map_or_else(References::default, |(k, xs)| g.references(k, xs)),
-        }
-    }
-
-    /// The control side at `(t, y)` (see [`Control`]). Cheaper than
-    /// [`Self::eval`]: no aircraft derivative; with `need_int_refs` false
-    /// (a probe of `v` only) the remote pilot's integrator references are
-    /// not computed either.
-    #[inline]
-    pub(crate) fn control(
-        &self,
-        t: f64,
-        y: &SimState,
-        x: &StateVector,
-        trig: &StateTrig,
-        need_int_refs: bool,
-    ) -> Control {
-        let plan = self.plan(t, need_int_refs);
-        let answers = self.answer(&plan, x, trig);
-        self.control_from(&plan, y, x, trig, &answers)
-    }
-
-    /// The control side of `plan` at `y` (aircraft part `x`, sines and
-    /// cosines `trig`) from the guidance law's answers to it.
-    #[inline]
-    pub(crate) fn control_from(
-        &self,
-        plan: &Plan,
-        y: &SimState,
-        x: &StateVector,
-        trig: &StateTrig,
-        answers: &Answers,
-    ) -> Control {
-        let i = integrators(y);
-        let autopilot = |refs: References| {
-            let (u, v) = self.law(x, &i, &refs);
-            Control {
-                u,
-                refs,
-                int_refs: refs,
-                fallback: None,
-                v,
-            }
-        };
-        match plan {
-            Plan::Onboard { .. } => autopilot(answers.now),
-            Plan::AutopilotHold => autopilot(self.ctx.hold.autopilot_refs(self.plant, x, trig)),
-            Plan::Station {
-                station,
-                int_target,
-            } => {
-                let (u, refs, v) = self.station_from(station, y, x, answers);
-                if self.plant.settings.autonomy == Autonomy::RemoteAutopilot {
-                    return autopilot(refs);
-                }
-                Control {
-                    u,
-                    refs,
-                    int_refs: if int_target.is_some() {
-                        answers.now
-                    } else {
-                        refs
-                    },
-                    fallback: None,
-                    v,
-                }
-            }
-            Plan::PilotHold { int_target } => {
-                let now = if int_target.is_some() {
-                    answers.now
-                } else {
-                    References::default()
-                };
-                self.lost_link_control(y, x, trig, now)
-            }
-        }
-    }
-
-    /// The remote pilot's control side while no command arrives, the
-    /// station's integrators running on the references `now`.
-    #[inline]
-    fn lost_link_control(
-        &self,
-        y: &SimState,
-        x: &StateVector,
-        trig: &StateTrig,
-        now: References,
-    ) -> Control {
-        match self.ctx.hold.pilot_command(self.plant, x, trig) {
-            PilotCommand::Held(u) => Control {
-                u,
-                refs: now,
-                int_refs: now,
-                fallback: None,
-                v: NO_LAW,
-            },
-            PilotCommand::LevelHold(lr) => {
-                let fi = fallback_integrators(y);
-                let (u, v) = self.law(x, &fi, &lr);
-                Control {
-                    u,
-                    refs: lr,
-                    int_refs: now,
-                    fallback: Some(lr),
-                    v,
-                }
-            }
-        }
-    }
-
     /// The derivative at `(t, y)` into `dy`, and what the loop computed on
     /// the way.
     #[inline]
@@ -546,59 +222,6 @@ pub(crate) fn eval_lanes<G: Guidance, const W: usize>(
             let measured = (ps.0[i], ny_r.0[i]);
             v[i] = r.finish_eval(&y[i], c, &d.lane(i), measured, &mut dy[i]).v;
         }
-    }
-}
-
-/// The guidance law's answers to a batch's plans, over the lanes: at the
-/// current states `x` (sines and cosines `trig`) and at the station's
-/// delayed states, lane `i` being run `plans[i]`'s (the bits of
-/// [`Rhs::control`]'s answers for that run alone).
-#[inline(always)]
-fn answer_lanes<G: Guidance, const W: usize>(
-    guidance: &G,
-    plans: &[Option<Plan>; W],
-    x: &[Lanes<W>; NUM_STATES],
-    trig: &StateTrig<Lanes<W>>,
-) -> [Answers; W] {
-    let mut now = [None; W];
-    let mut delayed = [None; W];
-    // A lane with no delayed state computes the references at its own.
-    let mut xs = *x;
-    for (i, plan) in plans.iter().enumerate() {
-        let Some(plan) = plan else { continue };
-        let (n, d) = plan.asks();
-        now[i] = n;
-        if let Some((target, s)) = d {
-            delayed[i] = Some(target);
-            for (k, xk) in xs.iter_mut().enumerate() {
-                xk.0[i] = s[k];
-            }
-        }
-    }
-    let mut answers = [Answers::default(); W];
-    if now.iter().any(Option::is_some) {
-        let r = guidance.references_lanes(&now, x, trig);
-        for (i, a) in answers.iter_mut().enumerate() {
-            a.now = refs_lane(&r, i);
-        }
-    }
-    if delayed.iter().any(Option::is_some) {
-        let r = guidance.references_lanes(&delayed, &xs, &StateTrig::new(&xs));
-        for (i, a) in answers.iter_mut().enumerate() {
-            a.delayed = refs_lane(&r, i);
-        }
-    }
-    answers
-}
-
-/// Lane `i` of a batch's references.
-#[inline(always)]
-fn refs_lane<const W: usize>(r: &References<Lanes<W>>, i: usize) -> References {
-    References {
-        nz_g: r.nz_g.0[i],
-        ps_radps: r.ps_radps.0[i],
-        ny_r: r.ny_r.0[i],
-        throttle: r.throttle.0[i],
     }
 }
 

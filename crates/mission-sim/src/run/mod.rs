@@ -51,6 +51,7 @@ mod capture;
 mod checks;
 mod closed_loop;
 mod continuous_station;
+mod control;
 mod history;
 mod link;
 mod plant;
