@@ -11,7 +11,7 @@
 use std::f64::consts::PI;
 
 use f16_dynamics::math::atan2_of;
-use f16_dynamics::real::{Lanes, Real};
+use f16_dynamics::real::Real;
 use f16_dynamics::{NUM_STATES, StateTrig, StateVector, idx};
 
 pub use crate::angle::{wrap_to_pi, wrap_to_pi_of};
@@ -46,11 +46,11 @@ pub trait Autopilot {
     /// written over [`Real`] (as [`WaypointAutopilotSettings::references`])
     /// computes every lane in one pass of vector instructions.
     #[inline(always)]
-    fn references_lanes<const W: usize>(
+    fn references_lanes<T: Real, const W: usize>(
         modes: &[Option<&Self>; W],
-        x: &[Lanes<W>; NUM_STATES],
-        trig: &StateTrig<Lanes<W>>,
-    ) -> References<Lanes<W>>
+        x: &[T; NUM_STATES],
+        trig: &StateTrig<T>,
+    ) -> References<T>
     where
         Self: Sized,
     {
@@ -71,23 +71,18 @@ pub trait Autopilot {
 /// [`Autopilot::references_lanes`] lane by lane: `modes[i]`'s
 /// [`Autopilot::references_with_trig`] at lane `i` (0 in a `None` lane).
 #[inline(always)]
-fn lane_by_lane<A: Autopilot, const W: usize>(
+fn lane_by_lane<A: Autopilot, T: Real, const W: usize>(
     modes: &[Option<&A>; W],
-    x: &[Lanes<W>; NUM_STATES],
-    trig: &StateTrig<Lanes<W>>,
-) -> References<Lanes<W>> {
-    let mut out = References::<Lanes<W>>::default();
-    for (i, mode) in modes.iter().enumerate() {
-        if let Some(mode) = mode {
-            let xi: StateVector = std::array::from_fn(|k| x[k].0[i]);
-            let r = mode.references_with_trig(&xi, &trig.lane(i));
-            out.nz_g.0[i] = r.nz_g;
-            out.ps_radps.0[i] = r.ps_radps;
-            out.ny_r.0[i] = r.ny_r;
-            out.throttle.0[i] = r.throttle;
-        }
-    }
-    out
+    x: &[T; NUM_STATES],
+    trig: &StateTrig<T>,
+) -> References<T> {
+    let runs: [References; W] = std::array::from_fn(|i| {
+        modes[i].map_or_else(References::default, |mode| {
+            let xi: StateVector = std::array::from_fn(|k| x[k].lane(i));
+            mode.references_with_trig(&xi, &trig.lane(i))
+        })
+    });
+    References::from_lanes(&runs)
 }
 
 /// A waypoint: east, north and altitude in ft.
@@ -211,7 +206,7 @@ pub fn flight_path_angle_with_trig(trig: &StateTrig) -> f64 {
 /// `asin`'s argument where it lies in `[-1, 1]` (`sin(asin(z)) = z`, to
 /// within rounding; this is the exact value), NaN elsewhere (as
 /// `flight_path_angle(x).sin()` is). `trig` = [`StateTrig::new`]`(x)`.
-#[inline]
+#[inline(always)]
 #[must_use]
 pub fn sin_flight_path_angle<T: Real>(trig: &StateTrig<T>) -> T {
     let z = sin_flight_path_angle_arg(trig);
@@ -506,13 +501,13 @@ impl Autopilot for WaypointAutopilot {
     /// Every lane in one pass of [`WaypointAutopilotSettings::references`]
     /// where the lanes' settings agree (lane by lane otherwise).
     #[inline(always)]
-    fn references_lanes<const W: usize>(
+    fn references_lanes<T: Real, const W: usize>(
         modes: &[Option<&Self>; W],
-        x: &[Lanes<W>; NUM_STATES],
-        trig: &StateTrig<Lanes<W>>,
-    ) -> References<Lanes<W>> {
+        x: &[T; NUM_STATES],
+        trig: &StateTrig<T>,
+    ) -> References<T> {
         let Some(first) = modes.iter().flatten().next() else {
-            return References::default();
+            return References::from_lanes(&[References::default(); W]);
         };
         if modes.iter().flatten().any(|m| m.settings != first.settings) {
             return lane_by_lane(modes, x, trig);

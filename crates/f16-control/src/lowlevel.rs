@@ -90,6 +90,33 @@ impl<T: Copy> References<T> {
     }
 }
 
+impl<T: Real> References<T> {
+    /// The references of a batch's runs: lane `i` is `runs[i]`'s
+    /// (`runs.len()` is `T::LANES`).
+    #[inline(always)]
+    #[must_use]
+    pub fn from_lanes(runs: &[References]) -> Self {
+        Self {
+            nz_g: T::from_fn(|i| runs[i].nz_g),
+            ps_radps: T::from_fn(|i| runs[i].ps_radps),
+            ny_r: T::from_fn(|i| runs[i].ny_r),
+            throttle: T::from_fn(|i| runs[i].throttle),
+        }
+    }
+
+    /// Lane `i`: one run's references.
+    #[inline(always)]
+    #[must_use]
+    pub fn lane(&self, i: usize) -> References {
+        References {
+            nz_g: self.nz_g.lane(i),
+            ps_radps: self.ps_radps.lane(i),
+            ny_r: self.ny_r.lane(i),
+            throttle: self.throttle.lane(i),
+        }
+    }
+}
+
 /// The LQR gains of the two decoupled loops. Gains map radians (and rad/s,
 /// and the integrator units) to **degrees** of surface, because the design
 /// model's `B` is per degree.

@@ -8,7 +8,7 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use f16_dynamics::real::{Lanes, Real};
+use f16_dynamics::real::{Lanes, Real, WithFourLanes, with_four_lanes};
 use f16_dynamics::{AeroInputs, AeroModel, F16, NUM_CONTROLS, NUM_STATES, RTOD, StateTrig};
 use pulp::{Simd, WithSimd};
 
@@ -84,9 +84,37 @@ impl<const N: usize> WithSimd for Batches<N> {
     }
 }
 
+/// `evals` run-evaluations as batches of four lanes of the type
+/// [`with_four_lanes`] chooses (the simulator's batches), and the time
+/// they took.
+struct FourBatches {
+    model: F16,
+    evals: u64,
+}
+
+impl WithFourLanes for FourBatches {
+    type Output = Duration;
+
+    #[inline(always)]
+    fn with<T: Real>(self) -> Duration {
+        let runs = runs();
+        let x: [T; NUM_STATES] = std::array::from_fn(|k| T::from_fn(|i| runs[i].0[k]));
+        let u: [T; NUM_CONTROLS] = std::array::from_fn(|k| T::from_fn(|i| runs[i].1[k]));
+        let start = Instant::now();
+        for _ in 0..self.evals.div_ceil(4) {
+            let x = black_box(&x);
+            let d = self.model.derivatives_lanes(x, &u, &StateTrig::new(x));
+            black_box(&d);
+        }
+        start.elapsed()
+    }
+}
+
 /// Time per run of one right-hand-side evaluation (the model and the
-/// sines and cosines of its state) at width 1 (the simulator's path
-/// today), 4 and 8; one dispatch per measurement, none per evaluation.
+/// sines and cosines of its state) at width 1 (one run alone), 4 and 8
+/// (`Lanes`, vector instructions left to the compiler) and 4 in the type
+/// the simulator's batches use (`width-4-batch`: AVX instructions where
+/// the CPU has AVX2); one dispatch per measurement, none per evaluation.
 fn lanes(c: &mut Criterion) {
     let arch = pulp::Arch::new();
     let mut group = c.benchmark_group("lanes");
@@ -106,6 +134,9 @@ fn lanes(c: &mut Criterion) {
         });
         group.bench_function(format!("{}/width-8", aero.name()), |b| {
             b.iter_custom(|evals| arch.dispatch(Batches::<8> { model, evals }));
+        });
+        group.bench_function(format!("{}/width-4-batch", aero.name()), |b| {
+            b.iter_custom(|evals| with_four_lanes(FourBatches { model, evals }));
         });
     }
     group.finish();

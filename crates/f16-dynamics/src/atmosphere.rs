@@ -11,7 +11,7 @@ pub const RHO0_SLUGFT3: f64 = 2.377e-3;
 /// Altitude of the tropopause in the model, ft.
 pub const TROPOPAUSE_FT: f64 = 35_000.0;
 
-use crate::real::Real;
+use crate::real::{Real, choose};
 
 /// Mach number and dynamic pressure at a flight condition (of one run, or
 /// of each run of a batch: see [`crate::real`]).
@@ -30,10 +30,11 @@ pub struct AirData<T = f64> {
 #[inline(always)]
 pub fn air_data<T: Real>(vt_ftps: T, alt_ft: T) -> AirData<T> {
     let tfac = T::splat(1.0) - alt_ft * 0.703e-5;
-    let temperature_r = T::choose(
+    let temperature_r = choose!(
+        T,
         alt_ft.ge(T::splat(TROPOPAUSE_FT)),
-        || T::splat(390.0),
-        || tfac * 519.0,
+        T::splat(390.0),
+        tfac * 519.0,
     );
     let rho = tfac.powf(4.14) * RHO0_SLUGFT3;
     let sound_ftps = (temperature_r * (1.4 * 1716.3)).sqrt();

@@ -10,16 +10,17 @@
 //! [`thrust_with`] the [`TableSet`] given.
 
 use crate::aero::TableSet;
-use crate::real::Real;
+use crate::real::{Real, choose};
 
 /// Commanded power, percent, for a throttle setting in 0..1 (TGEAR): two
 /// linear segments meeting at throttle 0.77, military power (50 %).
 #[inline(always)]
 pub fn commanded_power<T: Real>(throttle: T) -> T {
-    T::choose(
+    choose!(
+        T,
         throttle.le(T::splat(0.77)),
-        || throttle * 64.94,
-        || throttle * 217.38 - 117.38,
+        throttle * 64.94,
+        throttle * 217.38 - 117.38,
     )
 }
 
@@ -27,16 +28,16 @@ pub fn commanded_power<T: Real>(throttle: T) -> T {
 /// percent (RTAU): 1 up to 25 %, 0.1 from 50 %, linear between.
 #[inline(always)]
 fn reciprocal_time_constant<T: Real>(dp: T) -> T {
-    T::choose(
+    choose!(
+        T,
         dp.le(T::splat(25.0)),
-        || T::splat(1.0),
-        || {
-            T::choose(
-                dp.ge(T::splat(50.0)),
-                || T::splat(0.1),
-                || T::splat(1.9) - dp * 0.036,
-            )
-        },
+        T::splat(1.0),
+        choose!(
+            T,
+            dp.ge(T::splat(50.0)),
+            T::splat(0.1),
+            T::splat(1.9) - dp * 0.036,
+        ),
     )
 }
 
@@ -57,10 +58,11 @@ pub fn power_rate<T: Real>(power: T, commanded: T) -> T {
         T::select(afterburner, commanded, T::splat(60.0)),
         T::select(afterburner, T::splat(40.0), commanded),
     );
-    let rate = T::choose(
+    let rate = choose!(
+        T,
         afterburner,
-        || T::splat(5.0),
-        || reciprocal_time_constant(T::select(afterburner_cmd, T::splat(60.0), commanded) - power),
+        T::splat(5.0),
+        reciprocal_time_constant(T::select(afterburner_cmd, T::splat(60.0), commanded) - power),
     );
     rate * (target - power)
 }
@@ -99,13 +101,14 @@ pub fn thrust_with<T: Real>(tables: TableSet, power: T, alt_ft: T, mach: T) -> T
         cdh: T::splat(1.0) - dh,
     };
     let military = cell.lookup(data.thrust_mil);
-    T::choose(
+    choose!(
+        T,
         power.lt(T::splat(50.0)),
-        || {
+        {
             let idle = cell.lookup(data.thrust_idle);
             idle + (military - idle) * power * 0.02
         },
-        || {
+        {
             let maximum = cell.lookup(data.thrust_max);
             military + (maximum - military) * (power - 50.0) * 0.02
         },

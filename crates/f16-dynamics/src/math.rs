@@ -41,7 +41,7 @@
 
 use pulp::{Arch, Simd, WithSimd};
 
-use crate::real::{Lanes, Real};
+use crate::real::{Lanes, Real, choose};
 
 /// `2 / pi`.
 const FRAC_2_PI: f64 = std::f64::consts::FRAC_2_PI;
@@ -222,7 +222,7 @@ fn atan_unit<T: Real>(num: T, den: T) -> (T, T) {
     let t = num / den;
     let reduce = t.gt(T::splat(REDUCE_ABOVE));
     // `num - den` is exact here (Sterbenz: num > den / 2).
-    let u = T::choose(reduce, || (num - den) / (num + den), || t);
+    let u = choose!(T, reduce, (num - den) / (num + den), t);
     let z = u * u;
     let p = (((z * P0 + P1) * z + P2) * z + P3) * z + P4;
     let q = ((((z + Q0) * z + Q1) * z + Q2) * z + Q3) * z + Q4;

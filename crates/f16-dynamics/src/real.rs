@@ -21,11 +21,17 @@
 //! operands of `+` and `*`.)
 //!
 //! **SIMD.** A [`Lanes`] value is an array of `N` doubles and each operation
-//! is a loop over them, written so that the compiler turns it into vector
-//! instructions. It does so with the instructions the calling function was
-//! compiled for: run a batch inside one [`pulp::Arch::dispatch`] (AVX-512
-//! with `N = 8`, AVX2 with `N = 4`), once per worker, and keep the code it
-//! calls `#[inline(always)]`, as the model is.
+//! is a loop over them, left to the compiler to turn into vector
+//! instructions (it does, for the instructions the calling function was
+//! compiled for: inside a [`pulp::Arch::dispatch`], but it gives up on
+//! long stretches of arithmetic and computes them lane by lane). For four
+//! lanes, [`with_four_lanes`] hands an operation written over `T: Real` a
+//! type whose operations are the AVX instructions themselves where the CPU
+//! has AVX2 (and [`Lanes`]`<4>` elsewhere): the simulator's batches run
+//! through it, once per worker. Keep the code such an operation calls
+//! `#[inline(always)]`, as the model is, and without closures on the hot
+//! path (a closure may be left out of line, and out of line it is not
+//! compiled for the chosen instructions).
 //!
 //! ```
 //! use f16_dynamics::real::{Lanes, Real};
@@ -42,6 +48,12 @@
 //! ```
 
 use std::fmt::Debug;
+
+#[cfg(target_arch = "x86_64")]
+mod avx;
+mod four;
+
+pub use four::{WithFourLanes, with_four_lanes};
 use std::ops::{
     Add, AddAssign, BitAnd, BitOr, BitXor, Div, DivAssign, Mul, MulAssign, Neg, Not, Sub, SubAssign,
 };
@@ -59,6 +71,31 @@ macro_rules! each {
         out
     }};
 }
+
+/// [`Real::choose`] without closures, for this crate's hot path:
+/// `choose!(T, mask, then, otherwise)` computes `then` only if `mask` holds
+/// in some lane and `otherwise` only if it fails in some lane (for `f64`,
+/// an `if`), then selects. Closures may be left out of line, and out of
+/// line they are not compiled for the batch's vector instructions; the
+/// expressions here are always part of the function they are written in.
+macro_rules! choose {
+    ($t:ty, $mask:expr, $then:expr, $other:expr $(,)?) => {{
+        let mask = $mask;
+        let zero = <$t as $crate::real::Real>::splat(0.0);
+        let a = if <$t as $crate::real::Real>::any(mask) {
+            $then
+        } else {
+            zero
+        };
+        let b = if <$t as $crate::real::Real>::all(mask) {
+            zero
+        } else {
+            $other
+        };
+        <$t as $crate::real::Real>::select(mask, a, b)
+    }};
+}
+pub(crate) use choose;
 
 /// A number of the hot path: one `f64`, or `N` of them in [`Lanes`].
 ///

@@ -2,7 +2,7 @@
 //! as one through [`ModalAutopilot`].
 
 use f16_control::{Autopilot, AutopilotError, References, Waypoint, WaypointAutopilot};
-use f16_dynamics::real::Lanes;
+use f16_dynamics::real::Real;
 use f16_dynamics::{NUM_STATES, StateTrig, StateVector};
 
 /// A guidance law indexed by mode: the seam for user autopilots.
@@ -31,27 +31,22 @@ pub trait Guidance {
     /// for that lane alone; a `None` lane is not needed and its value is
     /// unspecified. The default calls `references_with_trig` lane by lane.
     #[inline(always)]
-    fn references_lanes<const W: usize>(
+    fn references_lanes<T: Real, const W: usize>(
         &self,
         targets: &[Option<usize>; W],
-        x: &[Lanes<W>; NUM_STATES],
-        trig: &StateTrig<Lanes<W>>,
-    ) -> References<Lanes<W>>
+        x: &[T; NUM_STATES],
+        trig: &StateTrig<T>,
+    ) -> References<T>
     where
         Self: Sized,
     {
-        let mut out = References::<Lanes<W>>::default();
-        for (i, target) in targets.iter().enumerate() {
-            if let Some(target) = *target {
-                let xi: StateVector = std::array::from_fn(|k| x[k].0[i]);
-                let r = self.references_with_trig(target, &xi, &trig.lane(i));
-                out.nz_g.0[i] = r.nz_g;
-                out.ps_radps.0[i] = r.ps_radps;
-                out.ny_r.0[i] = r.ny_r;
-                out.throttle.0[i] = r.throttle;
-            }
-        }
-        out
+        let runs: [References; W] = std::array::from_fn(|i| {
+            targets[i].map_or_else(References::default, |target| {
+                let xi: StateVector = std::array::from_fn(|k| x[k].lane(i));
+                self.references_with_trig(target, &xi, &trig.lane(i))
+            })
+        });
+        References::from_lanes(&runs)
     }
 }
 
@@ -106,12 +101,12 @@ impl<A: Autopilot> Guidance for ModalAutopilot<A> {
 
     /// The modes' [`Autopilot::references_lanes`].
     #[inline(always)]
-    fn references_lanes<const W: usize>(
+    fn references_lanes<T: Real, const W: usize>(
         &self,
         targets: &[Option<usize>; W],
-        x: &[Lanes<W>; NUM_STATES],
-        trig: &StateTrig<Lanes<W>>,
-    ) -> References<Lanes<W>> {
+        x: &[T; NUM_STATES],
+        trig: &StateTrig<T>,
+    ) -> References<T> {
         let last = self.modes.len() - 1;
         let modes = targets.map(|t| t.map(|t| &self.modes[t.min(last)]));
         A::references_lanes(&modes, x, trig)

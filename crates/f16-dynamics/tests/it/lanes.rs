@@ -3,7 +3,7 @@
 //! and far outside the data's envelope, and on every instruction set this
 //! CPU has.
 
-use f16_dynamics::real::{Lanes, Real};
+use f16_dynamics::real::{Lanes, Real, WithFourLanes, with_four_lanes};
 use f16_dynamics::{AeroModel, Derivatives, F16, F16Settings, NUM_CONTROLS, NUM_STATES, StateTrig};
 use proptest::prelude::*;
 use pulp::{Simd, WithSimd};
@@ -62,6 +62,58 @@ impl<const N: usize> WithSimd for Eval<'_, N> {
         let (x, u) = batch::<N>(self.xs, self.us);
         self.model.derivatives_lanes(&x, &u, &StateTrig::new(&x))
     }
+}
+
+/// The batch evaluation in the four lanes of [`with_four_lanes`] (the
+/// simulator's batches: AVX instructions where the CPU has AVX2), each
+/// lane's result as a one-run result.
+struct FourEval<'a> {
+    model: F16,
+    xs: &'a [[f64; NUM_STATES]],
+    us: &'a [[f64; NUM_CONTROLS]],
+}
+
+impl WithFourLanes for FourEval<'_> {
+    type Output = [Derivatives; 4];
+
+    #[inline(always)]
+    fn with<T: Real>(self) -> Self::Output {
+        let x: [T; NUM_STATES] = std::array::from_fn(|k| T::from_fn(|i| self.xs[i][k]));
+        let u: [T; NUM_CONTROLS] = std::array::from_fn(|k| T::from_fn(|i| self.us[i][k]));
+        let d = self.model.derivatives_lanes(&x, &u, &StateTrig::new(&x));
+        std::array::from_fn(|i| Derivatives {
+            xdot: d.xdot.map(|x| x.lane(i)),
+            nz_g: d.nz_g.lane(i),
+            ny_g: d.ny_g.lane(i),
+            az_ftps2: d.az_ftps2.lane(i),
+            ay_ftps2: d.ay_ftps2.lane(i),
+        })
+    }
+}
+
+/// Asserts [`FourEval`]'s lane `i` is run `i` alone.
+fn check_four(
+    model: &F16,
+    xs: &[[f64; NUM_STATES]],
+    us: &[[f64; NUM_CONTROLS]],
+    what: &str,
+) -> Result<(), TestCaseError> {
+    let four = with_four_lanes(FourEval {
+        model: *model,
+        xs,
+        us,
+    });
+    for (i, got) in four.iter().enumerate() {
+        let one = model.derivatives(&xs[i], &us[i]);
+        prop_assert_eq!(
+            bits(got),
+            bits(&one),
+            "{}: lane {} of the batch type",
+            what,
+            i
+        );
+    }
+    Ok(())
 }
 
 /// Asserts lane `i` of `many` is run `i` alone, for each of the `N` runs.
@@ -145,6 +197,7 @@ proptest! {
             check(&model, &many, &xs, &us, model.aero().name())?;
             let four = arch.dispatch(Eval::<4> { model, xs: &xs[4..], us: &us[4..] });
             check(&model, &four, &xs[4..], &us[4..], model.aero().name())?;
+            check_four(&model, &xs[..4], &us[..4], model.aero().name())?;
         }
     }
 }
@@ -182,6 +235,8 @@ fn branches_and_non_finite_lanes_stay_in_their_lane() {
             us: &us,
         });
         check(&model, &many, &xs, &us, "edge cases").unwrap();
+        check_four(&model, &xs[..4], &us[..4], "edge cases").unwrap();
+        check_four(&model, &xs[4..], &us[4..], "edge cases").unwrap();
     }
 }
 

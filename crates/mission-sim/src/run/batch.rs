@@ -15,7 +15,7 @@
 //! Nothing of a run depends on its lane or its mates: the evaluations are
 //! bit for bit those of the run alone, and everything else is the run's own.
 
-use pulp::{Arch, Simd, WithSimd};
+use f16_dynamics::real::{Real, WithFourLanes, with_four_lanes};
 
 use super::closed_loop::{Rhs, eval_lanes};
 use super::saturation::NO_LAW;
@@ -51,32 +51,35 @@ struct Lane<'a, G> {
 
 /// Flies the feed's runs `W` at a time until it has none, with the lanes'
 /// arithmetic compiled for the widest instruction set of this CPU (chosen
-/// once, here). The runs' buffers come from `spare` and go back to it. The
-/// runs fly the continuous station (a sampled station's frame channels are
-/// not handed on from run to run).
+/// once, here: [`with_four_lanes`]). The runs' buffers come from `spare`
+/// and go back to it. The runs fly the continuous station (a sampled
+/// station's frame channels are not handed on from run to run).
 pub(crate) fn fly_batch<'a, G: Guidance + 'a, F: Feed<'a, G>, const W: usize>(
     feed: &mut F,
     spare: &mut Vec<RunBuffers>,
 ) {
-    Arch::new().dispatch(Batch::<'_, 'a, G, F, W> {
+    const { assert!(W == 4, "a batch has the four lanes of `with_four_lanes`") };
+    with_four_lanes(Batch::<'_, 'a, G, F, W> {
         feed,
         spare,
         _runs: std::marker::PhantomData,
     });
 }
 
-/// [`fly_batch`] as an operation for [`Arch::dispatch`].
+/// [`fly_batch`] as an operation for [`with_four_lanes`].
 struct Batch<'f, 'a, G, F, const W: usize> {
     feed: &'f mut F,
     spare: &'f mut Vec<RunBuffers>,
     _runs: std::marker::PhantomData<fn() -> Run<'a, G>>,
 }
 
-impl<'a, G: Guidance + 'a, F: Feed<'a, G>, const W: usize> WithSimd for Batch<'_, 'a, G, F, W> {
+impl<'a, G: Guidance + 'a, F: Feed<'a, G>, const W: usize> WithFourLanes
+    for Batch<'_, 'a, G, F, W>
+{
     type Output = ();
 
     #[inline(always)]
-    fn with_simd<S: Simd>(self, _: S) -> Self::Output {
+    fn with<T: Real>(self) -> Self::Output {
         let Self { feed, spare, .. } = self;
         let mut lanes: [Option<Lane<'a, G>>; W] = std::array::from_fn(|_| None);
         let mut jobs = 0;
@@ -85,7 +88,7 @@ impl<'a, G: Guidance + 'a, F: Feed<'a, G>, const W: usize> WithSimd for Batch<'_
             *slot = start_next(feed, spare, &mut jobs);
         }
         while lanes.iter().any(Option::is_some) {
-            take_pass(&mut lanes);
+            take_pass::<G, T, W>(&mut lanes);
             for slot in &mut lanes {
                 if let Some(end) = slot.as_mut().and_then(end_pass) {
                     let lane = slot.take().unwrap_or_else(|| unreachable!());
@@ -137,7 +140,7 @@ fn start_next<'a, G: Guidance, F: Feed<'a, G>>(
 /// [`MIN_FULL_LANES`] runs (the batch's end) each run evaluates alone:
 /// the lanes would cost more than they save.
 #[inline(always)]
-fn take_pass<G: Guidance, const W: usize>(lanes: &mut [Option<Lane<'_, G>>; W]) {
+fn take_pass<G: Guidance, T: Real, const W: usize>(lanes: &mut [Option<Lane<'_, G>>; W]) {
     let mut t = [0.0; W];
     let mut y: [SimState; W] = [[0.0; SIM_STATES]; W];
     let mut dy: [SimState; W] = [[0.0; SIM_STATES]; W];
@@ -171,7 +174,7 @@ fn take_pass<G: Guidance, const W: usize>(lanes: &mut [Option<Lane<'_, G>>; W]) 
                 (t[i], y[i]) = (t[first], y[first]);
             }
         }
-        eval_lanes(&rhs, &t, &y, &mut dy, &mut v);
+        eval_lanes::<G, T, W>(&rhs, &t, &y, &mut dy, &mut v);
         for (i, slot) in lanes.iter_mut().enumerate() {
             if let Some(lane) = slot.as_mut() {
                 lane.computing.take(&dy[i], &v[i]);

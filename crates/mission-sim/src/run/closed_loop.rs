@@ -18,7 +18,7 @@
 //! [`FALLBACK_INTEGRATORS`] (see `state.rs`).
 
 use f16_control::References;
-use f16_dynamics::real::Lanes;
+use f16_dynamics::real::Real;
 use f16_dynamics::{ControlVector, Derivatives, NUM_CONTROLS, NUM_STATES, StateTrig};
 
 use super::continuous_station::{Delays, PreHistory, Targets};
@@ -171,19 +171,14 @@ impl<G: Guidance> Rhs<'_, G> {
 /// # Panics
 /// If every lane is empty.
 #[inline(always)]
-pub(crate) fn eval_lanes<G: Guidance, const W: usize>(
+pub(crate) fn eval_lanes<G: Guidance, T: Real, const W: usize>(
     rhs: &[Option<Rhs<'_, G>>; W],
     t: &[f64; W],
     y: &[SimState; W],
     dy: &mut [SimState; W],
     v: &mut [ControlVector; W],
 ) {
-    let mut xl = [Lanes([0.0; W]); NUM_STATES];
-    for (i, yi) in y.iter().enumerate() {
-        for (k, xk) in xl.iter_mut().enumerate() {
-            xk.0[i] = yi[k];
-        }
-    }
+    let xl: [T; NUM_STATES] = std::array::from_fn(|k| T::from_fn(|i| y[i][k]));
     let trig = StateTrig::new(&xl);
     let mut plans: [Option<Plan>; W] = [None; W];
     let mut plant: Option<&Plant<G>> = None;
@@ -208,18 +203,13 @@ pub(crate) fn eval_lanes<G: Guidance, const W: usize>(
     let Some(first) = controls.iter().flatten().next() else {
         unreachable!("a run's lane without a control side");
     };
-    let mut ul = [Lanes([0.0; W]); NUM_CONTROLS];
-    for (i, c) in controls.iter().enumerate() {
-        let u = c.as_ref().unwrap_or(first).u;
-        for (k, uk) in ul.iter_mut().enumerate() {
-            uk.0[i] = u[k];
-        }
-    }
+    let u: [&ControlVector; W] = std::array::from_fn(|i| &controls[i].as_ref().unwrap_or(first).u);
+    let ul: [T; NUM_CONTROLS] = std::array::from_fn(|k| T::from_fn(|i| u[i][k]));
     let d = plant.model.derivatives_lanes(&xl, &ul, &trig);
     let (ps, ny_r) = plant.llc.measured_ps_nyr(&xl, &d);
     for (i, (r, c)) in rhs.iter().zip(&controls).enumerate() {
         if let (Some(r), Some(c)) = (r, c) {
-            let measured = (ps.0[i], ny_r.0[i]);
+            let measured = (ps.lane(i), ny_r.lane(i));
             v[i] = r.finish_eval(&y[i], c, &d.lane(i), measured, &mut dy[i]).v;
         }
     }

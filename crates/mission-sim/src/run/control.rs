@@ -17,7 +17,7 @@
 //! same bits.
 
 use f16_control::References;
-use f16_dynamics::real::Lanes;
+use f16_dynamics::real::Real;
 use f16_dynamics::{ControlVector, NUM_STATES, StateTrig, StateVector};
 
 use super::closed_loop::Rhs;
@@ -356,50 +356,40 @@ impl<G: Guidance> Rhs<'_, G> {
 /// delayed states, lane `i` being run `plans[i]`'s (the bits of
 /// [`Rhs::control`]'s answers for that run alone).
 #[inline(always)]
-pub(crate) fn answer_lanes<G: Guidance, const W: usize>(
+pub(crate) fn answer_lanes<G: Guidance, T: Real, const W: usize>(
     guidance: &G,
     plans: &[Option<Plan>; W],
-    x: &[Lanes<W>; NUM_STATES],
-    trig: &StateTrig<Lanes<W>>,
+    x: &[T; NUM_STATES],
+    trig: &StateTrig<T>,
 ) -> [Answers; W] {
     let mut now = [None; W];
     let mut delayed = [None; W];
-    // A lane with no delayed state computes the references at its own.
-    let mut xs = *x;
+    let mut states: [Option<&StateVector>; W] = [None; W];
     for (i, plan) in plans.iter().enumerate() {
         let Some(plan) = plan else { continue };
         let (n, d) = plan.asks();
         now[i] = n;
         if let Some((target, s)) = d {
             delayed[i] = Some(target);
-            for (k, xk) in xs.iter_mut().enumerate() {
-                xk.0[i] = s[k];
-            }
+            states[i] = Some(s);
         }
     }
     let mut answers = [Answers::default(); W];
     if now.iter().any(Option::is_some) {
         let r = guidance.references_lanes(&now, x, trig);
         for (i, a) in answers.iter_mut().enumerate() {
-            a.now = refs_lane(&r, i);
+            a.now = r.lane(i);
         }
     }
     if delayed.iter().any(Option::is_some) {
+        // A lane with no delayed state computes the references at its own.
+        let xs: [T; NUM_STATES] = std::array::from_fn(|k| {
+            T::from_fn(|i| states[i].map_or_else(|| x[k].lane(i), |s| s[k]))
+        });
         let r = guidance.references_lanes(&delayed, &xs, &StateTrig::new(&xs));
         for (i, a) in answers.iter_mut().enumerate() {
-            a.delayed = refs_lane(&r, i);
+            a.delayed = r.lane(i);
         }
     }
     answers
-}
-
-/// Lane `i` of a batch's references.
-#[inline(always)]
-fn refs_lane<const W: usize>(r: &References<Lanes<W>>, i: usize) -> References {
-    References {
-        nz_g: r.nz_g.0[i],
-        ps_radps: r.ps_radps.0[i],
-        ny_r: r.ny_r.0[i],
-        throttle: r.throttle.0[i],
-    }
 }

@@ -1,0 +1,453 @@
+//! Four lanes in one AVX register: [`Avx4`], the [`Real`] that
+//! [`super::with_four_lanes`] hands a batch where the CPU has AVX2.
+//!
+//! [`super::Lanes`]`<4>` leaves vector instructions to the compiler, which
+//! gives up on long stretches of arithmetic (the Morelli polynomials were
+//! computed one lane at a time, `vmulsd` by `vmulsd`, in the batch's
+//! assembly: `docs/performance.md`, issue 25 step 5). Here each operation
+//! is the instruction itself, through `pulp`'s safe wrappers of the AVX and
+//! AVX2 intrinsics: `+ - * /` are `vaddpd`..`vdivpd`, comparisons
+//! `vcmppd`, selects `vblendvpd`. Each is the IEEE-754 operation of `f64`
+//! on each lane, so the bits are those of one run at a time (the tests
+//! below check every operation against `f64` on edge values).
+//!
+//! **Why the one `unsafe`.** The wrappers need a [`V3`] token, the proof
+//! that this CPU has AVX2. [`Avx4`] is private to this crate and handed
+//! out only by [`super::with_four_lanes`], after [`V3::try_new`] found the
+//! features (and this crate's tests check for them before they use it), so
+//! every value of it exists on such a CPU and [`simd`] may make the token
+//! without checking again: a check per constant would cost more than the
+//! lanes save.
+
+use std::fmt;
+use std::ops::{
+    Add, AddAssign, BitAnd, BitOr, BitXor, Div, DivAssign, Mul, MulAssign, Neg, Not, Sub, SubAssign,
+};
+
+use pulp::x86::V3;
+use std::arch::x86_64::{__m256d, _CMP_GE_OQ, _CMP_GT_OQ, _CMP_LE_OQ, _CMP_LT_OQ, _CMP_UNORD_Q};
+
+use super::Real;
+
+/// The AVX2 token of a CPU known to have AVX2 (see the module docs).
+#[inline(always)]
+fn simd() -> V3 {
+    // SAFETY: only called by the operations of `Avx4` and `Avx4Mask`,
+    // whose values exist only where `V3::try_new` succeeded (module docs).
+    #[allow(unsafe_code)]
+    unsafe {
+        V3::new_unchecked()
+    }
+}
+
+/// Four runs' values in one 256-bit register: lane `i` is run `i`'s value.
+#[derive(Clone, Copy)]
+pub(crate) struct Avx4(__m256d);
+
+/// The outcome of comparing [`Avx4`] values: every bit of a lane set where
+/// it holds, none where it does not.
+#[derive(Clone, Copy)]
+pub(crate) struct Avx4Mask(__m256d);
+
+impl Avx4 {
+    /// The four lanes as an array.
+    #[inline(always)]
+    fn array(self) -> [f64; 4] {
+        pulp::cast(self.0)
+    }
+
+    /// The value of lanes `v`.
+    #[inline(always)]
+    fn of(v: [f64; 4]) -> Self {
+        Self(pulp::cast(v))
+    }
+
+    /// The raw bits of the lanes, for the integer instructions.
+    #[inline(always)]
+    fn bits(self) -> std::arch::x86_64::__m256i {
+        simd().avx._mm256_castpd_si256(self.0)
+    }
+
+    /// `self` where no lane is NaN, `f64::min`'s or `f64::max`'s result
+    /// `m` (the instruction's, `vminpd(other, self)`) elsewhere: `other`
+    /// where `self` is NaN. This is how the compiler lowers `f64::min` and
+    /// `f64::max` on x86-64, so the bits (signed zeros included) are those
+    /// of `f64`.
+    #[inline(always)]
+    fn unless_nan(self, other: Self, m: __m256d) -> Self {
+        let s = simd();
+        let nan = s.avx._mm256_cmp_pd::<_CMP_UNORD_Q>(self.0, self.0);
+        Self(s.avx._mm256_blendv_pd(m, other.0, nan))
+    }
+}
+
+impl fmt::Debug for Avx4 {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_tuple("Avx4").field(&self.array()).finish()
+    }
+}
+
+impl fmt::Debug for Avx4Mask {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let holds = simd().avx._mm256_movemask_pd(self.0);
+        f.debug_tuple("Avx4Mask")
+            .field(&[0, 1, 2, 3].map(|i| holds >> i & 1 == 1))
+            .finish()
+    }
+}
+
+/// A binary operator as its instruction, and its `f64` and assigning forms.
+macro_rules! avx_op {
+    ($trait:ident, $method:ident, $assign:ident, $assign_method:ident, $op:tt, $intr:ident) => {
+        impl $trait for Avx4 {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, o: Self) -> Self {
+                Self(simd().avx.$intr(self.0, o.0))
+            }
+        }
+        impl $trait<f64> for Avx4 {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, o: f64) -> Self {
+                self $op Self::splat(o)
+            }
+        }
+        impl $assign for Avx4 {
+            #[inline(always)]
+            fn $assign_method(&mut self, o: Self) {
+                *self = *self $op o;
+            }
+        }
+    };
+}
+
+avx_op!(Add, add, AddAssign, add_assign, +, _mm256_add_pd);
+avx_op!(Sub, sub, SubAssign, sub_assign, -, _mm256_sub_pd);
+avx_op!(Mul, mul, MulAssign, mul_assign, *, _mm256_mul_pd);
+avx_op!(Div, div, DivAssign, div_assign, /, _mm256_div_pd);
+
+impl Neg for Avx4 {
+    type Output = Self;
+    #[inline(always)]
+    fn neg(self) -> Self {
+        // `-x` flips the sign bit, as `f64`'s negation does.
+        Self(simd().avx._mm256_xor_pd(self.0, Self::splat(-0.0).0))
+    }
+}
+
+/// A bitwise operator on masks as its instruction.
+macro_rules! avx_mask_op {
+    ($trait:ident, $method:ident, $intr:ident) => {
+        impl $trait for Avx4Mask {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, o: Self) -> Self {
+                Self(simd().avx.$intr(self.0, o.0))
+            }
+        }
+    };
+}
+
+avx_mask_op!(BitAnd, bitand, _mm256_and_pd);
+avx_mask_op!(BitOr, bitor, _mm256_or_pd);
+avx_mask_op!(BitXor, bitxor, _mm256_xor_pd);
+
+impl Not for Avx4Mask {
+    type Output = Self;
+    #[inline(always)]
+    fn not(self) -> Self {
+        let s = simd();
+        let ones = s.avx._mm256_castsi256_pd(s.avx._mm256_set1_epi64x(-1));
+        Self(s.avx._mm256_xor_pd(self.0, ones))
+    }
+}
+
+impl Real for Avx4 {
+    type Mask = Avx4Mask;
+    type Index = [usize; 4];
+    const LANES: usize = 4;
+
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        Self(simd().avx._mm256_set1_pd(v))
+    }
+    #[inline(always)]
+    fn lane(self, i: usize) -> f64 {
+        self.array()[i]
+    }
+    #[inline(always)]
+    fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
+        Self::of([f(0), f(1), f(2), f(3)])
+    }
+    #[inline(always)]
+    fn mask_from_fn(mut f: impl FnMut(usize) -> bool) -> Avx4Mask {
+        let full = |h: bool| u64::from(h).wrapping_neg();
+        let bits: [u64; 4] = [full(f(0)), full(f(1)), full(f(2)), full(f(3))];
+        Avx4Mask(pulp::cast(bits))
+    }
+    #[inline(always)]
+    fn lt(self, other: Self) -> Avx4Mask {
+        Avx4Mask(simd().avx._mm256_cmp_pd::<_CMP_LT_OQ>(self.0, other.0))
+    }
+    #[inline(always)]
+    fn le(self, other: Self) -> Avx4Mask {
+        Avx4Mask(simd().avx._mm256_cmp_pd::<_CMP_LE_OQ>(self.0, other.0))
+    }
+    #[inline(always)]
+    fn gt(self, other: Self) -> Avx4Mask {
+        Avx4Mask(simd().avx._mm256_cmp_pd::<_CMP_GT_OQ>(self.0, other.0))
+    }
+    #[inline(always)]
+    fn ge(self, other: Self) -> Avx4Mask {
+        Avx4Mask(simd().avx._mm256_cmp_pd::<_CMP_GE_OQ>(self.0, other.0))
+    }
+    #[inline(always)]
+    fn select(mask: Avx4Mask, a: Self, b: Self) -> Self {
+        // A mask's lanes are all ones or all zeros; the blend reads the
+        // sign bit.
+        Self(simd().avx._mm256_blendv_pd(b.0, a.0, mask.0))
+    }
+    #[inline(always)]
+    fn all(mask: Avx4Mask) -> bool {
+        simd().avx._mm256_movemask_pd(mask.0) == 0b1111
+    }
+    #[inline(always)]
+    fn any(mask: Avx4Mask) -> bool {
+        simd().avx._mm256_movemask_pd(mask.0) != 0
+    }
+    #[inline(always)]
+    fn min(self, other: Self) -> Self {
+        self.unless_nan(other, simd().avx._mm256_min_pd(other.0, self.0))
+    }
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        self.unless_nan(other, simd().avx._mm256_max_pd(other.0, self.0))
+    }
+    #[inline(always)]
+    fn abs(self) -> Self {
+        let s = simd();
+        let magnitude = s
+            .avx
+            ._mm256_castsi256_pd(s.avx._mm256_set1_epi64x(i64::MAX));
+        Self(s.avx._mm256_and_pd(self.0, magnitude))
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Self(simd().avx._mm256_sqrt_pd(self.0))
+    }
+    #[inline(always)]
+    fn flip_sign(self, mask: Avx4Mask) -> Self {
+        let s = simd();
+        let sign = s.avx._mm256_and_pd(mask.0, Self::splat(-0.0).0);
+        Self(s.avx._mm256_xor_pd(self.0, sign))
+    }
+    #[inline(always)]
+    fn has_bits(self, bits: u64) -> Avx4Mask {
+        let s = simd();
+        let want = s
+            .avx
+            ._mm256_set1_epi64x(i64::from_ne_bytes(bits.to_ne_bytes()));
+        let have = s.avx2._mm256_and_si256(self.bits(), want);
+        Avx4Mask(
+            s.avx
+                ._mm256_castsi256_pd(s.avx2._mm256_cmpeq_epi64(have, want)),
+        )
+    }
+    #[inline(always)]
+    fn is_sign_negative(self) -> Avx4Mask {
+        let s = simd();
+        let zero = s.avx._mm256_setzero_si256();
+        Avx4Mask(
+            s.avx
+                ._mm256_castsi256_pd(s.avx2._mm256_cmpgt_epi64(zero, self.bits())),
+        )
+    }
+    #[inline(always)]
+    fn is_finite(self) -> Avx4Mask {
+        // `|x| < inf` is false for infinities and (ordered compare) NaN.
+        self.abs().lt(Self::splat(f64::INFINITY))
+    }
+    #[inline(always)]
+    fn trunc_clamp(self, lo: i32, hi: i32) -> Self {
+        // Clamping first and truncating then is the same for integer
+        // bounds; NaN (0 for `as i32`) is taken to 0 before, so that the
+        // clamp's `vmaxpd`/`vminpd` meet no NaN and the conversion no value
+        // out of range.
+        debug_assert!(lo <= hi, "an empty clamp");
+        let s = simd();
+        let nan = s.avx._mm256_cmp_pd::<_CMP_UNORD_Q>(self.0, self.0);
+        let x = s.avx._mm256_blendv_pd(self.0, Self::splat(0.0).0, nan);
+        let x = s.avx._mm256_max_pd(x, Self::splat(f64::from(lo)).0);
+        let x = s.avx._mm256_min_pd(x, Self::splat(f64::from(hi)).0);
+        Self(s.avx._mm256_cvtepi32_pd(s.avx._mm256_cvttpd_epi32(x)))
+    }
+    #[inline(always)]
+    fn to_index(self) -> [usize; 4] {
+        // `as usize` saturates below at 0 (NaN too); the caller's values
+        // are small non-negative integers, exact in `i32`.
+        let s = simd();
+        let x = s.avx._mm256_max_pd(self.0, Self::splat(0.0).0);
+        let k: [i32; 4] = pulp::cast(s.avx._mm256_cvttpd_epi32(x));
+        // (Indexed, not `map`: a closure may be left out of line.)
+        let index = |k: i32| usize::try_from(k).unwrap_or(usize::MAX);
+        [index(k[0]), index(k[1]), index(k[2]), index(k[3])]
+    }
+    #[inline(always)]
+    fn gather(table: &[f64], i: [usize; 4]) -> Self {
+        Self::of([table[i[0]], table[i[1]], table[i[2]], table[i[3]]])
+    }
+    #[inline(always)]
+    fn gather2<const C: usize>(table: &[[f64; C]], row: [usize; 4], col: [usize; 4]) -> Self {
+        let at = |k: usize| table[row[k]][col[k]];
+        Self::of([at(0), at(1), at(2), at(3)])
+    }
+}
+
+/// `Avx4` for this crate's tests, `None` on a CPU without AVX2.
+#[cfg(test)]
+pub(crate) fn available() -> bool {
+    V3::try_new().is_some()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Edge values: zeros of both signs, infinities, NaN, subnormals,
+    /// integers and halves around the table bounds, large values.
+    const EDGES: [f64; 16] = [
+        0.0,
+        -0.0,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NAN,
+        f64::MIN_POSITIVE / 2.0,
+        -1.5,
+        -0.5,
+        0.5,
+        1.0,
+        2.999_999,
+        3.0,
+        7.9,
+        -7.9,
+        1e300,
+        -3e9,
+    ];
+
+    /// Every operation of `Avx4` against `f64`'s on `EDGES` × `EDGES`.
+    #[test]
+    fn every_operation_has_the_bits_of_f64() {
+        if !available() {
+            return;
+        }
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+        for chunk in 0..4 {
+            let a: [f64; 4] = std::array::from_fn(|i| EDGES[chunk * 4 + i]);
+            for &b0 in &EDGES {
+                let b = [b0, -b0, EDGES[(chunk + 3) % 16], b0 * 0.5];
+                let (va, vb) = (Avx4::of(a), Avx4::of(b));
+                type Two = fn(f64, f64) -> f64;
+                type TwoLanes = fn(Avx4, Avx4) -> Avx4;
+                let ops: [(&str, Two, TwoLanes); 9] = [
+                    ("add", |x, y| x + y, |x, y| x + y),
+                    ("sub", |x, y| x - y, |x, y| x - y),
+                    ("mul", |x, y| x * y, |x, y| x * y),
+                    ("div", |x, y| x / y, |x, y| x / y),
+                    ("min", f64::min, Real::min),
+                    ("max", f64::max, Real::max),
+                    ("neg", |x, _| -x, |x, _| -x),
+                    ("sqrt abs", |x, _| x.abs().sqrt(), |x, _| x.abs().sqrt()),
+                    (
+                        "select",
+                        |x, y| {
+                            Real::select(
+                                x.lt(y) | y.is_sign_negative(),
+                                x,
+                                y.flip_sign(!x.is_finite()),
+                            )
+                        },
+                        |x, y| {
+                            Real::select(
+                                x.lt(y) | y.is_sign_negative(),
+                                x,
+                                y.flip_sign(!x.is_finite()),
+                            )
+                        },
+                    ),
+                ];
+                for (name, one, many) in ops {
+                    let got = many(va, vb).array();
+                    for i in 0..4 {
+                        assert!(
+                            same(got[i], one(a[i], b[i])),
+                            "{name}({}, {}): {}",
+                            a[i],
+                            b[i],
+                            got[i]
+                        );
+                    }
+                }
+                for i in 0..4 {
+                    let masks = [
+                        (va.le(vb), a[i] <= b[i]),
+                        (va.ge(vb), a[i] >= b[i]),
+                        (va.gt(vb), a[i] > b[i]),
+                        (
+                            va.has_bits(1) ^ vb.has_bits(2),
+                            a[i].has_bits(1) ^ b[i].has_bits(2),
+                        ),
+                    ];
+                    for (k, (m, want)) in masks.into_iter().enumerate() {
+                        let holds = Avx4::select(m, Avx4::splat(1.0), Avx4::splat(0.0)).lane(i);
+                        assert_eq!(
+                            holds.to_bits() == 1f64.to_bits(),
+                            want,
+                            "mask {k} at {} {}",
+                            a[i],
+                            b[i]
+                        );
+                    }
+                }
+            }
+            for (lo, hi) in [(-3, 3), (0, 10), (1, 1), (-12, -2)] {
+                let got = Avx4::of(a).trunc_clamp(lo, hi).array();
+                for i in 0..4 {
+                    assert_eq!(
+                        got[i].to_bits(),
+                        a[i].trunc_clamp(lo, hi).to_bits(),
+                        "{}",
+                        a[i]
+                    );
+                }
+                let k = (Avx4::of(a).trunc_clamp(lo, hi) + 12.0).to_index();
+                for i in 0..4 {
+                    assert_eq!(k[i], (a[i].trunc_clamp(lo, hi) + 12.0).to_index());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn masks_reduce_and_tables_are_read_lane_by_lane() {
+        if !available() {
+            return;
+        }
+        let m = Avx4::mask_from_fn(|i| i != 2);
+        assert!(Avx4::any(m) && !Avx4::all(m));
+        assert!(Avx4::all(!m | m) && !Avx4::any(m & !m));
+        let t = [[1.0, 2.0], [3.0, 4.0]];
+        let bits = |v: Avx4| v.array().map(f64::to_bits);
+        let want = |v: [f64; 4]| v.map(f64::to_bits);
+        let got = Avx4::gather2(&t, [1, 0, 1, 0], [0, 1, 1, 0]);
+        assert_eq!(bits(got), want([3.0, 2.0, 4.0, 1.0]));
+        assert_eq!(
+            bits(Avx4::gather(&[5.0, 6.0], [1, 1, 0, 1])),
+            want([6.0, 6.0, 5.0, 6.0])
+        );
+        assert_eq!(
+            bits(Avx4::from_fn(|i| i as f64).powf(2.0)),
+            want([0.0, 1.0, 4.0, 9.0])
+        );
+    }
+}
