@@ -9,6 +9,7 @@
 //! simulator can call it inside integrator stages and on delayed states.
 
 use std::f64::consts::PI;
+use std::sync::Arc;
 
 use f16_dynamics::math::atan2_of;
 use f16_dynamics::real::Real;
@@ -227,7 +228,9 @@ fn sin_flight_path_angle_arg<T: Real>(t: &StateTrig<T>) -> T {
 /// later.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WaypointAutopilot {
-    settings: WaypointAutopilotSettings,
+    /// Shared by the clones (a modal guidance law's copies), so that a
+    /// batch finds them equal by address.
+    settings: Arc<WaypointAutopilotSettings>,
     waypoints: Vec<Waypoint>,
     target: usize,
     done_time_s: Option<f64>,
@@ -261,7 +264,7 @@ impl WaypointAutopilot {
             }
         }
         Ok(Self {
-            settings,
+            settings: Arc::new(settings),
             waypoints,
             target: 0,
             done_time_s: None,
@@ -509,7 +512,9 @@ impl Autopilot for WaypointAutopilot {
         let Some(first) = modes.iter().flatten().next() else {
             return References::from_lanes(&[References::default(); W]);
         };
-        if modes.iter().flatten().any(|m| m.settings != first.settings) {
+        let same =
+            |m: &&Self| Arc::ptr_eq(&m.settings, &first.settings) || m.settings == first.settings;
+        if !modes.iter().flatten().all(same) {
             return lane_by_lane(modes, x, trig);
         }
         // A lane not needed flies the first lane's target.
