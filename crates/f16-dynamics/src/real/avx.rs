@@ -68,11 +68,11 @@ impl Avx4 {
         simd().avx._mm256_castpd_si256(self.0)
     }
 
-    /// `self` where no lane is NaN, `f64::min`'s or `f64::max`'s result
-    /// `m` (the instruction's, `vminpd(other, self)`) elsewhere: `other`
-    /// where `self` is NaN. This is how the compiler lowers `f64::min` and
-    /// `f64::max` on x86-64, so the bits (signed zeros included) are those
-    /// of `f64`.
+    /// `m`, the instruction's result (`vminpd(other, self)` or
+    /// `vmaxpd(other, self)`, which gives `self` where either is NaN), in
+    /// each lane except where `self` is NaN: there `other`. This is how the
+    /// compiler lowers `f64::min` and `f64::max` on x86-64, so the bits
+    /// (signed zeros included) are those of `f64`.
     #[inline(always)]
     fn unless_nan(self, other: Self, m: __m256d) -> Self {
         let s = simd();
