@@ -96,7 +96,7 @@ impl<const N: usize> Segment<N> {
     }
 
     /// The components `range` at time `t_s` into `out`.
-    #[inline]
+    #[inline(always)]
     pub fn eval_into(&self, t_s: f64, out: &mut [f64], first: usize) {
         let th = if self.h_s > 0.0 {
             (t_s - self.t0_s) / self.h_s
@@ -125,7 +125,7 @@ pub struct Step<const N: usize> {
     pub segment: Segment<N>,
 }
 
-#[inline]
+#[inline(always)]
 fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
     let mut out = *y;
     for (i, o) in out.iter_mut().enumerate() {
@@ -323,7 +323,11 @@ impl<const N: usize> Stages<N> {
     }
 
     /// The time (s) and state of the next stage's evaluation, or `None`
-    /// when every stage has been taken.
+    /// when every stage has been taken. Always inlined (as are
+    /// [`Stages::take`] and [`Stages::finish`]), so that a caller compiled
+    /// for a wider instruction set (the simulator's batch of runs) takes
+    /// the stage arithmetic in its vector registers.
+    #[inline(always)]
     pub fn point(&mut self) -> Option<(f64, [f64; N])> {
         let (t, h, y, k) = (self.t, self.h, &self.y, &self.k);
         let next = match (self.method, self.taken) {
@@ -377,6 +381,7 @@ impl<const N: usize> Stages<N> {
     }
 
     /// Takes the derivative `dy` at the point [`Stages::point`] gave last.
+    #[inline(always)]
     pub fn take(&mut self, dy: &[f64; N]) {
         self.taken += 1;
         self.k[self.taken] = *dy;
@@ -387,6 +392,7 @@ impl<const N: usize> Stages<N> {
     /// # Panics
     /// If a stage is still to be taken ([`Stages::point`] is not `None`).
     #[must_use]
+    #[inline(always)]
     pub fn finish(&self) -> Step<N> {
         let (t, h, y, y1, k) = (self.t, self.h, &self.y, &self.y1, &self.k);
         match self.method {
@@ -422,6 +428,7 @@ impl<const N: usize> Stages<N> {
 
 /// The error norm and dense output of a Dormand-Prince step from `(t, y)`
 /// to `y1` over `h` with the stage derivatives `k`.
+#[inline(always)]
 fn dopri5_end<const N: usize>(
     t: f64,
     h: f64,

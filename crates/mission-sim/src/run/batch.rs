@@ -185,6 +185,11 @@ fn take_pass<G: Guidance, T: Real, const W: usize>(lanes: &mut [Option<Lane<'_, 
 
 /// The end of a lane's pass: its corrector pass starts, or its step is
 /// concluded and the run taken to its next step; `Some` when the run ended.
+/// Always inlined, with the step's end ([`Computing::end_pass`]: the error
+/// norm and dense output), so that they compile to the batch's instruction
+/// set; the per-step logic ([`Run::conclude`], [`Run::next_trial`]) stays
+/// out of line.
+#[inline(always)]
 fn end_pass<G: Guidance>(lane: &mut Lane<'_, G>) -> Option<End> {
     let run = &mut lane.run;
     let attempt = lane

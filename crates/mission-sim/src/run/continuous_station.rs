@@ -117,7 +117,7 @@ impl StationView {
 impl<G: Guidance> ContinuousStation<'_, G> {
     /// What the command at `t` reads: the delayed telemetry from the
     /// history, or that none is needed.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn view(&self, t: f64) -> StationView {
         let Delays { eps_up_s, d_s, .. } = *self.delays;
         if d_s <= 0.0 {

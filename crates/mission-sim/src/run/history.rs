@@ -8,6 +8,10 @@ use super::state::AIRCRAFT_AND_INTEGRATORS;
 use crate::SIM_STATES;
 use crate::integrate::Segment;
 
+/// How many of the oldest segments a read scans before it searches them
+/// all.
+const FRONT_SCAN: usize = 4;
+
 /// The accepted steps' segments in time order, and the step being computed.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct History {
@@ -38,14 +42,22 @@ impl History {
     /// `out`: from the tentative step beyond the last accepted one, else
     /// from the segment holding `t_s` (the first one before the start of
     /// the history). NaN when there is nothing.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn read(&self, t_s: f64, out: &mut [f64; AIRCRAFT_AND_INTEGRATORS]) {
         let seg = match (self.segs.back(), &self.tentative) {
             (Some(last), Some(tent)) if t_s > last.t1_s() => tent,
             (None, Some(tent)) => tent,
             (Some(last), _) if t_s >= last.t0_s => last,
             (Some(_), _) => {
-                let k = self.segs.partition_point(|s| s.t0_s <= t_s);
+                // The first segment starting after `t_s`: the segments
+                // kept end after the earliest delayed instant still read,
+                // so a step's reads fall in the first few (a binary search
+                // of them all costs more).
+                let (oldest, _) = self.segs.as_slices();
+                let k = oldest[..oldest.len().min(FRONT_SCAN)]
+                    .iter()
+                    .position(|s| s.t0_s > t_s)
+                    .unwrap_or_else(|| self.segs.partition_point(|s| s.t0_s <= t_s));
                 &self.segs[k.saturating_sub(1)]
             }
             (None, None) => {
@@ -112,6 +124,25 @@ mod tests {
         // Before the start: extrapolated from the first segment.
         h.read(-0.5, &mut out);
         assert!((out[0] + 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn reads_beyond_the_oldest_segments_find_the_one_holding_the_instant() {
+        // More segments than a read scans from the front: every instant
+        // reads the segment holding it (line k has intercept 100 k).
+        let mut h = History::with_capacity(16);
+        let n = 3 * FRONT_SCAN;
+        for k in 0..n {
+            let t0 = 0.5 * f64::from(u32::try_from(k).unwrap());
+            h.push(line(t0, 0.5, 100.0 * t0, 0.0), f64::NEG_INFINITY);
+        }
+        let mut out = [0.0; AIRCRAFT_AND_INTEGRATORS];
+        for j in 0..4 * n {
+            let t = 0.125 * f64::from(u32::try_from(j).unwrap());
+            h.read(t, &mut out);
+            let want = 100.0 * (0.5 * (t / 0.5).floor());
+            assert!((out[0] - want).abs() < 1e-9, "t {t}: {} vs {want}", out[0]);
+        }
     }
 
     #[test]

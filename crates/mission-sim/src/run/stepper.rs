@@ -106,14 +106,14 @@ pub(crate) struct Computing {
 impl Computing {
     /// The time (s) and state of the next stage's evaluation, `None` at the
     /// end of a pass.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn point(&mut self) -> Option<(f64, SimState)> {
         self.pass.stages.point()
     }
 
     /// Takes the derivative `dy` and the unsaturated command `v` at the
     /// last point.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn take(&mut self, dy: &SimState, v: &ControlVector) {
         self.evals += 1;
         self.pass.watch.observe(v, &self.pass.sat, &self.pass.lim);
@@ -122,6 +122,7 @@ impl Computing {
 
     /// The pass ended: the computed step, or `None` when the corrector pass
     /// starts (its stages are then to be taken).
+    #[inline(always)]
     pub(crate) fn end_pass<G: Guidance>(
         &mut self,
         stepper: &mut Stepper,
@@ -221,6 +222,7 @@ impl Stepper {
     }
 
     /// The trial step from `now`, to be computed one stage at a time.
+    #[inline(always)]
     pub(crate) fn start_attempt<G: Guidance>(
         &self,
         lp: &ClosedLoop<'_, G>,
@@ -237,6 +239,7 @@ impl Stepper {
     }
 
     /// One pass of the method over `h` from `now`, its stages to be taken.
+    #[inline(always)]
     fn pass<G: Guidance>(&self, lp: &ClosedLoop<'_, G>, now: &Now, h: f64) -> Pass {
         let stages = match self.method {
             Method::Dopri5 { rtol, atol, .. } => {
