@@ -31,6 +31,7 @@
 //! gains fly as designed; see `test_data/README.md`). There is no
 //! anti-windup.
 
+use f16_dynamics::math::sin_cos_of;
 use f16_dynamics::real::Real;
 use f16_dynamics::{ControlVector, Derivatives, F16, NUM_CONTROLS, NUM_STATES, StateVector, idx};
 
@@ -335,8 +336,8 @@ impl LowLevelController {
     #[must_use]
     pub fn measured_ps_nyr<T: Real>(&self, x: &[T; NUM_STATES], d: &Derivatives<T>) -> (T, T) {
         let d_alpha = x[idx::ALPHA] - self.equilibrium.x[idx::ALPHA];
-        // The platform's `cos` and `sin`, lane by lane (the benchmark's).
-        let ps = x[idx::P] * d_alpha.map(f64::cos) + x[idx::R] * d_alpha.map(f64::sin);
+        let (sin_d_alpha, cos_d_alpha) = sin_cos_of(d_alpha);
+        let ps = x[idx::P] * cos_d_alpha + x[idx::R] * sin_d_alpha;
         (ps, d.ny_g + x[idx::R])
     }
 

@@ -36,7 +36,7 @@ pub fn air_data<T: Real>(vt_ftps: T, alt_ft: T) -> AirData<T> {
         T::splat(390.0),
         tfac * 519.0,
     );
-    let rho = tfac.powf(4.14) * RHO0_SLUGFT3;
+    let rho = crate::math::powf_of(tfac, 4.14) * RHO0_SLUGFT3;
     let sound_ftps = (temperature_r * (1.4 * 1716.3)).sqrt();
     AirData {
         mach: vt_ftps / sound_ftps,

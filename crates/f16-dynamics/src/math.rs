@@ -4,8 +4,8 @@
 //! The simulator spends about a third of its instructions in the `libm`
 //! calls of [`crate::StateTrig::new`] (five `sin_cos` per right-hand-side
 //! evaluation, ten with the remote pilot's delayed state), the heading
-//! command's `atan2` and the density's `powf`. These kernels replace the
-//! first two:
+//! command's `atan2` and the density's `powf`. These kernels replace
+//! them:
 //!
 //! - [`sin_cos`]: argument reduction by `pi/2` in three parts (Cody and
 //!   Waite; the first two parts have 33 significant bits, so `k * part` is
@@ -17,13 +17,18 @@
 //!   reduction `t -> (t - 1)/(t + 1)` above 0.66, then Cephes' rational
 //!   approximation of `atan` on `[-0.21, 0.66]` (Moshier,
 //!   *Methods and Programs for Mathematical Functions*, 1989; `atan.c`).
+//! - [`powf`]: `x^y` for `x` in `[0.5, 2)` and `|y| <= 8`, through a
+//!   double-double `log x` and `exp` after fdlibm's `e_log.c` and `e_exp.c`
+//!   (see the `pow` submodule's source).
 //!
 //! **Accuracy** (tested against the standard library over random and
 //! adversarial arguments, `tests` below): [`sin_cos`] within 1 ulp of the
 //! correctly rounded result for `|x| <= 2^19 pi/2` (about 8.2e5 rad;
 //! larger or non-finite arguments go to [`f64::sin_cos`]); [`atan2`] within
 //! 2 ulp for finite arguments, and exactly the standard library's result
-//! for zeros, infinities and NaN (which it forwards there).
+//! for zeros, infinities and NaN (which it forwards there); [`powf`] within
+//! 2 ulp of [`f64::powf`] in its range, 1 ulp for the density's exponent
+//! (outside it, `f64::powf` itself).
 //!
 //! **Determinism.** Every kernel uses only `+ - * /` and comparisons of
 //! IEEE-754 doubles, no fused multiply-add and no platform call on its main
@@ -40,6 +45,10 @@
 //! ```
 
 use pulp::{Arch, Simd, WithSimd};
+
+mod pow;
+
+pub use pow::{powf, powf_of};
 
 use crate::real::{Lanes, Real, choose};
 

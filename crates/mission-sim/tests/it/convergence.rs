@@ -9,10 +9,15 @@
 //!
 //! At 150 samples per configuration (1,200 flights, the ignored
 //! `tightening_the_tolerance_tenfold_converges_on_1200_flights`) two runs
-//! miss the 1 ms bound without being borderline, measured 2026-12-21:
-//! `paper-s2` remote pilot at `(P_A, eps) = (0.9578, 0.0753 s)`, 1.13 ms, and
-//! remote autopilot at `(0.6185, 0.0496 s)`, 2.46 ms (both successes either
-//! way). The guidance law's clamps (bank, `Nz` and throttle limits, no
+//! are not converged without being borderline, measured 2026-12-21 after
+//! the density's `powf` and the measured roll rate's `sin`/`cos` became the
+//! crate's own kernels (issue 25, step 7; before it, `paper-s2` remote pilot
+//! at `(P_A, eps) = (0.9578, 0.0753 s)` missed by 1.13 ms, now 0.98 ms):
+//! `paper-s2` remote autopilot at `(0.6185, 0.0496 s)`, 3.60 ms (was 2.46
+//! ms; a success either way), and `paper-s1` remote pilot at `(0.9403,
+//! 0.0803 s)`, a success at 71.80 s that the tighter tolerance turns into an
+//! alpha-limit failure at 46.54 s, alpha `3e-15` rad beyond the limit of
+//! -10 deg (a graze of the envelope, which [`borderline`] does not count). The guidance law's clamps (bank, `Nz` and throttle limits, no
 //! negative g in a descending bank) are not located as events, which the RK4
 //! test below measures as slower convergence; that they explain these two
 //! runs is a guess, not yet checked.
