@@ -87,7 +87,7 @@ impl<G: Guidance> Rhs<'_, G> {
     pub(crate) fn eval(&self, t: f64, y: &SimState, dy: &mut SimState) -> Aux {
         let x = aircraft(y);
         let trig = StateTrig::new(&x);
-        let control = self.control(t, y, &x, &trig, true);
+        let control = self.control(t, y, &x, Some(&trig), true);
         let d = self
             .plant
             .model
@@ -300,7 +300,7 @@ impl<G: Guidance> ClosedLoop<'_, G> {
         let lim = self.plant.limits();
         let x = aircraft(y0);
         self.evals += 1;
-        let v = self.rhs().control(t1, y0, &x, &StateTrig::new(&x), false).v;
+        let v = self.rhs().control(t1, y0, &x, None, false).v;
         let sat = self.ctx.sat;
         let crossed: [bool; 4] =
             std::array::from_fn(|k| past_boundary(v[k], lim[k], sat[k]) > SAT_HYSTERESIS);
@@ -338,7 +338,7 @@ impl<G: Guidance> ClosedLoop<'_, G> {
             }
             evals += 1;
             let x = aircraft(&yk);
-            rhs.control(tt, &yk, &x, &StateTrig::new(&x), false).v
+            rhs.control(tt, &yk, &x, None, false).v
         };
         let found = locate_crossing(v_at, &self.ctx.sat, &self.plant.limits(), search);
         self.evals += evals;

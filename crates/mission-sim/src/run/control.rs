@@ -83,7 +83,34 @@ pub(crate) enum Plan {
     },
 }
 
+/// The sines and cosines handed to a plan that reads none
+/// ([`Plan::reads_trig`]): NaN, so that a read would show in every result.
+const UNREAD_TRIG: StateTrig = StateTrig {
+    sin_alpha: f64::NAN,
+    cos_alpha: f64::NAN,
+    sin_beta: f64::NAN,
+    cos_beta: f64::NAN,
+    sin_phi: f64::NAN,
+    cos_phi: f64::NAN,
+    sin_theta: f64::NAN,
+    cos_theta: f64::NAN,
+    sin_psi: f64::NAN,
+    cos_psi: f64::NAN,
+};
+
 impl Plan {
+    /// Whether the control side of the plan reads the sines and cosines of
+    /// the current state: every plan but the station's command without the
+    /// guidance law at the current state (its law reads the delayed state,
+    /// or a held frame, and its integrators no references).
+    #[inline]
+    pub(crate) const fn reads_trig(&self) -> bool {
+        match self {
+            Self::Station { .. } => self.asks().0.is_some(),
+            Self::Onboard { .. } | Self::AutopilotHold | Self::PilotHold { .. } => true,
+        }
+    }
+
     /// The guidance law's references the plan needs: towards which target
     /// at the current state, and towards which target at which delayed
     /// state (at most one of each).
@@ -247,17 +274,29 @@ impl<G: Guidance> Rhs<'_, G> {
     /// The control side at `(t, y)` (see [`Control`]). Cheaper than
     /// [`Self::eval`]: no aircraft derivative; with `need_int_refs` false
     /// (a probe of `v` only) the remote pilot's integrator references are
-    /// not computed either.
+    /// not computed either. `trig`: the sines and cosines of `x` where the
+    /// caller has them; otherwise they are computed here if the plan reads
+    /// them (a probe of the station's command from the delayed state reads
+    /// none).
     #[inline]
     pub(crate) fn control(
         &self,
         t: f64,
         y: &SimState,
         x: &StateVector,
-        trig: &StateTrig,
+        trig: Option<&StateTrig>,
         need_int_refs: bool,
     ) -> Control {
         let plan = self.plan(t, need_int_refs);
+        let computed;
+        let trig = match trig {
+            Some(trig) => trig,
+            None if plan.reads_trig() => {
+                computed = StateTrig::new(x);
+                &computed
+            }
+            None => &UNREAD_TRIG,
+        };
         let answers = self.answer(&plan, x, trig);
         self.control_from(&plan, y, x, trig, &answers)
     }
