@@ -20,33 +20,33 @@
 use crate::real::Real;
 
 /// fdlibm `e_log.c`, `Lg1`.
-const LG1: f64 = 6.666_666_666_666_735_130e-1;
+const LG1: f64 = 6.666_666_666_666_735e-1;
 /// `Lg2`.
-const LG2: f64 = 3.999_999_999_940_941_908e-1;
+const LG2: f64 = 3.999_999_999_940_942e-1;
 /// `Lg3`.
-const LG3: f64 = 2.857_142_874_366_239_149e-1;
+const LG3: f64 = 2.857_142_874_366_239e-1;
 /// `Lg4`.
-const LG4: f64 = 2.222_219_843_214_978_396e-1;
+const LG4: f64 = 2.222_219_843_214_978_4e-1;
 /// `Lg5`.
-const LG5: f64 = 1.818_357_216_161_805_012e-1;
+const LG5: f64 = 1.818_357_216_161_805e-1;
 /// `Lg6`.
-const LG6: f64 = 1.531_383_769_920_937_332e-1;
+const LG6: f64 = 1.531_383_769_920_937_3e-1;
 /// `Lg7`.
-const LG7: f64 = 1.479_819_860_511_658_591e-1;
+const LG7: f64 = 1.479_819_860_511_658_6e-1;
 /// fdlibm `e_exp.c`, `P1`.
-const P1: f64 = 1.666_666_666_666_660_190_37e-1;
+const P1: f64 = 1.666_666_666_666_660_2e-1;
 /// `P2`.
-const P2: f64 = -2.777_777_777_701_559_338_42e-3;
+const P2: f64 = -2.777_777_777_701_559_3e-3;
 /// `P3`.
-const P3: f64 = 6.613_756_321_437_934_361_17e-5;
+const P3: f64 = 6.613_756_321_437_934e-5;
 /// `P4`.
-const P4: f64 = -1.653_390_220_546_525_153_90e-6;
+const P4: f64 = -1.653_390_220_546_525_2e-6;
 /// `P5`.
-const P5: f64 = 4.138_136_797_057_238_460_39e-8;
+const P5: f64 = 4.138_136_797_057_238_5e-8;
 /// The first 32 bits of `ln 2` (fdlibm `ln2HI`, `0x3fe62e42_fee00000`).
-const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
+const LN2_HI: f64 = 6.931_471_803_691_238e-1;
 /// `ln 2 - LN2_HI` (fdlibm `ln2LO`).
-const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
 /// `1 / ln 2`.
 const INV_LN2: f64 = std::f64::consts::LOG2_E;
 /// Veltkamp's splitter `2^27 + 1`.
@@ -90,7 +90,7 @@ pub fn powf(x: f64, y: f64) -> f64 {
 #[inline(always)]
 #[must_use]
 pub fn powf_of<T: Real>(x: T, y: f64) -> T {
-    if !(y.abs() <= MAX_EXPONENT) {
+    if y.is_nan() || y.abs() > MAX_EXPONENT {
         return x.map(|v| v.powf(y));
     }
     let inside = x.ge(T::splat(0.5)) & x.lt(T::splat(2.0));
@@ -191,6 +191,59 @@ mod tests {
             h += 1.75;
         }
         assert!(worst <= 1, "worst {worst} ulp");
+    }
+
+    #[test]
+    fn constants_are_the_published_doubles() {
+        // The bit patterns printed beside them in fdlibm's e_log.c and e_exp.c.
+        let published = [
+            (LG1, 0x3FE5_5555_5555_5593),
+            (LG2, 0x3FD9_9999_9997_FA04),
+            (LG3, 0x3FD2_4924_9422_9359),
+            (LG4, 0x3FCC_71C5_1D8E_78AF),
+            (LG5, 0x3FC7_4664_96CB_03DE),
+            (LG6, 0x3FC3_9A09_D078_C69F),
+            (LG7, 0x3FC2_F112_DF3E_5244),
+            (P1, 0x3FC5_5555_5555_553E),
+            (P2, 0xBF66_C16C_16BE_BD93),
+            (P3, 0x3F11_566A_AF25_DE2C),
+            (P4, 0xBEBB_BD41_C5D2_6BF1),
+            (P5, 0x3E66_3769_72BE_A4D0),
+            (LN2_HI, 0x3FE6_2E42_FEE0_0000),
+            (LN2_LO, 0x3DEA_39EF_3579_3C76),
+        ];
+        for (i, (c, bits)) in published.into_iter().enumerate() {
+            assert_eq!(c.to_bits(), bits, "constant {i}");
+        }
+    }
+
+    #[test]
+    fn exact_cases_and_the_edges_of_the_range() {
+        assert_eq!(powf(1.0, 4.14).to_bits(), 1f64.to_bits());
+        assert_eq!(powf(0.5, 2.0).to_bits(), 0.25f64.to_bits());
+        assert_eq!(powf(1.5, 2.0).to_bits(), 2.25f64.to_bits());
+        let below_two = 2.0_f64.next_down();
+        assert_eq!(powf(below_two, 1.0).to_bits(), below_two.to_bits());
+        assert_eq!(powf(0.75, 0.0).to_bits(), 1f64.to_bits());
+        // Outside the range: the standard library's bits.
+        for (x, y) in [
+            (2.0, 4.14),
+            (0.5_f64.next_down(), 4.14),
+            (-0.5, 4.14),
+            (0.0, 4.14),
+            (-0.0, 4.14),
+            (f64::INFINITY, 4.14),
+            (f64::NAN, 4.14),
+            (1.25, 9.0),
+            (1.25, f64::NAN),
+            (1.25, f64::NEG_INFINITY),
+        ] {
+            let (got, want) = (powf(x, y), x.powf(y));
+            assert!(
+                got.to_bits() == want.to_bits() || (got.is_nan() && want.is_nan()),
+                "{x}^{y}: {got} vs {want}"
+            );
+        }
     }
 
     proptest! {
