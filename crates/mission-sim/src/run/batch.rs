@@ -24,11 +24,13 @@ use super::stepper::Trial;
 use super::{End, Finished, Progress, Run, RunBuffers, RunSetup};
 use crate::{Guidance, SIM_STATES, SimState};
 
-/// Fewer runs than this in a batch's lanes evaluate one at a time: the
-/// model over four lanes costs about what two and a half runs alone do
-/// (criterion, issue 25 step 1: 363 ns a run at width 4 against 591 ns
-/// alone; `docs/performance.md`).
-const MIN_FULL_LANES: usize = 3;
+/// Fewer runs than this in a batch's lanes evaluate one at a time. With
+/// `Avx4` and the stage arithmetic in its registers, two runs in the lanes
+/// already cost less than two alone: callgrind of `sweep-audit throughput
+/// --samples 100 --threads 1 --chunk-size 1024` (issue 25, after step 7),
+/// 1: 5,095,610,782 instructions, 2: 5,083,275,348, 3: 5,156,264,326
+/// (`docs/performance.md`).
+const MIN_FULL_LANES: usize = 2;
 
 /// Where a batch's runs come from and where they go.
 pub(crate) trait Feed<'a, G> {
