@@ -174,7 +174,7 @@ impl<G: Guidance> ContinuousStation<'_, G> {
     /// The command of `view` at `y` (aircraft part `x`), `refs` being the
     /// guidance law's references it asks for ([`StationView::asks`]), with
     /// the references flown and the unsaturated command.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn command_from(
         &self,
         view: &StationView,

@@ -204,7 +204,7 @@ impl<G: Guidance> Rhs<'_, G> {
 
     /// The station's command of `station` at `y` from the guidance law's
     /// answers `answers`.
-    #[inline]
+    #[inline(always)]
     fn station_from(
         &self,
         station: &Station,
@@ -227,8 +227,14 @@ impl<G: Guidance> Rhs<'_, G> {
 
     /// The branch of the control side at time `t` and what it reads (see
     /// [`Plan`]); with `need_int_refs` false (a probe of `v` only) the
-    /// remote pilot's integrator references are not asked for.
-    #[inline]
+    /// remote pilot's integrator references are not asked for. Always
+    /// inlined (as are [`Self::control_from`] and what it calls), so that a
+    /// batch's evaluation ([`super::closed_loop::eval_lanes`]) compiles the
+    /// history read and the inner loop's law run by run for its own
+    /// instruction set: callgrind of `sweep-audit throughput --samples 100
+    /// --threads 1 --chunk-size 1024`, 5,083,274,308 instructions before,
+    /// 5,014,454,743 after (issue 25, step 8).
+    #[inline(always)]
     pub(crate) fn plan(&self, t: f64, need_int_refs: bool) -> Plan {
         let c = self.ctx;
         match self.plant.settings.autonomy {
@@ -303,7 +309,7 @@ impl<G: Guidance> Rhs<'_, G> {
 
     /// The control side of `plan` at `y` (aircraft part `x`, sines and
     /// cosines `trig`) from the guidance law's answers to it.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn control_from(
         &self,
         plan: &Plan,
