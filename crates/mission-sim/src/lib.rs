@@ -54,4 +54,4 @@ pub use settings::{
 pub use simulator::{
     BATCH_LANES, BatchRecord, BatchRun, SIM_STATES, SimError, SimState, Simulator,
 };
-pub use trajectory::{Trajectory, TrajectoryRow};
+pub use trajectory::{Recording, RowContents, Trajectory, TrajectoryRow};

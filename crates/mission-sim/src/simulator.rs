@@ -47,8 +47,8 @@ use crate::run::{
     Feed, Finished, Frames, History, Plant, RunBuffers, RunSetup, SampledRun, fly_batch,
 };
 use crate::{
-    ArrivalRule, Autonomy, Guidance, Mission, ModalAutopilot, RunSummary, SimSettings, Station,
-    Trajectory, WaypointGuidance,
+    ArrivalRule, Autonomy, Guidance, Mission, ModalAutopilot, Recording, RunSummary, SimSettings,
+    Station, Trajectory, WaypointGuidance,
 };
 
 /// Number of integrated states: 13 aircraft states, 3 controller
@@ -282,17 +282,17 @@ impl<G: Guidance> Simulator<G> {
     ///
     /// `done(i, summary, record)` is called as run `runs[i]` ends (not in
     /// order); when it breaks, no further run starts (those flying finish
-    /// and are reported). `trajectory_rate_hz` records each run's
-    /// trajectory at that rate (Hz) into its record.
+    /// and are reported). `trajectory` records each run's trajectory as it
+    /// says (its rate, and full or states-only rows) into its record.
     ///
     /// # Errors
-    /// [`SimError`] naming a latency or `trajectory_rate_hz` out of range,
+    /// [`SimError`] naming a latency or `trajectory.rate_hz` out of range,
     /// before any run is flown; a sampled station's error for a run's
     /// latencies (the runs before it have been flown).
     pub fn fly_batch<D>(
         &mut self,
         runs: &[BatchRun<'_>],
-        trajectory_rate_hz: Option<f64>,
+        trajectory: Option<Recording>,
         mut done: D,
     ) -> Result<(), SimError>
     where
@@ -302,24 +302,24 @@ impl<G: Guidance> Simulator<G> {
             check_latency("eps_up_s", run.eps_up_s)?;
             check_latency("eps_down_s", run.eps_down_s)?;
         }
-        if let Some(rate) = trajectory_rate_hz
+        if let Some(Recording { rate_hz: rate, .. }) = trajectory
             && !(rate.is_finite() && rate > 0.0)
         {
             return Err(SimError::Setting {
-                field: "trajectory_rate_hz",
+                field: "trajectory.rate_hz",
                 value: rate,
                 allowed: "finite and > 0 Hz",
             });
         }
         if matches!(self.plant.settings.station, Station::Sampled(_)) {
-            return self.fly_one_at_a_time(runs, trajectory_rate_hz, done);
+            return self.fly_one_at_a_time(runs, trajectory, done);
         }
         let mut feed = RunsFeed {
             plant: &self.plant,
             runs,
             next: 0,
             stopped: false,
-            trajectory_rate_hz,
+            trajectory,
             done: &mut done,
         };
         fly_batch::<G, _, BATCH_LANES>(&mut feed, &mut self.lane_buffers);
@@ -330,13 +330,13 @@ impl<G: Guidance> Simulator<G> {
     fn fly_one_at_a_time<D>(
         &mut self,
         runs: &[BatchRun<'_>],
-        trajectory_rate_hz: Option<f64>,
+        trajectory: Option<Recording>,
         mut done: D,
     ) -> Result<(), SimError>
     where
         D: FnMut(usize, RunSummary, BatchRecord<'_>) -> ControlFlow<()>,
     {
-        let mut trajectory = trajectory_rate_hz.map(Trajectory::new);
+        let mut trajectory = trajectory.map(Trajectory::recording);
         for (i, run) in runs.iter().enumerate() {
             let rngs = latency_streams(run.master_seed, run.sample_index);
             let summary = self.run(
@@ -404,7 +404,7 @@ impl<G: Guidance> Simulator<G> {
         // The caller's trajectory is filled in place of its rows.
         buffers.trajectory = trajectory
             .as_deref_mut()
-            .map(|tr| std::mem::replace(tr, Trajectory::new(tr.rate_hz)));
+            .map(|tr| std::mem::replace(tr, Trajectory::recording(tr.how())));
         let setup = RunSetup {
             plant: &self.plant,
             trace,
@@ -432,7 +432,7 @@ struct RunsFeed<'a, 'd, G, D> {
     next: usize,
     /// `done` broke: no further run starts.
     stopped: bool,
-    trajectory_rate_hz: Option<f64>,
+    trajectory: Option<Recording>,
     done: &'d mut D,
 }
 
@@ -446,12 +446,12 @@ where
         }
         let run = self.runs.get(self.next)?;
         self.next += 1;
-        buffers.trajectory = self.trajectory_rate_hz.map(|rate| {
+        buffers.trajectory = self.trajectory.map(|how| {
             let mut tr = buffers
                 .trajectory
                 .take()
-                .unwrap_or_else(|| Trajectory::new(rate));
-            tr.rate_hz = rate;
+                .unwrap_or_else(|| Trajectory::recording(how));
+            (tr.rate_hz, tr.contents) = (how.rate_hz, how.contents);
             tr
         });
         Some(RunSetup {

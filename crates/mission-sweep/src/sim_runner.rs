@@ -31,8 +31,8 @@ use crate::sample::run_each;
 use crate::{FailureKind, RunnerError, RunnerFactory, SampleResult, SampleRunner, SampleSpec};
 use mission_sim::integrate::Method;
 use mission_sim::{
-    BatchRun, CaptureCheck, Mission, Outcome, RunSummary, SimError, SimSettings, Simulator,
-    Station, Trajectory,
+    BatchRun, CaptureCheck, Mission, Outcome, Recording, RunSummary, SimError, SimSettings,
+    Simulator, Station, Trajectory,
 };
 
 /// How the sweep's one-way latency `eps` maps to the uplink and downlink
@@ -533,13 +533,15 @@ impl SampleRunner for SimRunner {
         let floor_ft = self.alt_floor_ft;
         let rate_hz = self.trajectory.rate_hz;
         let empty = Trajectory::new(rate_hz);
-        let flown = self
-            .sim
-            .fly_batch(&runs, Some(rate_hz), |i, summary, record| {
+        let flown = self.sim.fly_batch(
+            &runs,
+            Some(Recording::states_only(rate_hz)),
+            |i, summary, record| {
                 let trajectory = record.trajectory.unwrap_or(&empty);
                 results[i] = Some(result_from(&summary, trajectory, runs[i].trace, floor_ft));
                 ended()
-            });
+            },
+        );
         if flown.is_err() {
             return run_each(self, samples, out, ended);
         }

@@ -10,8 +10,8 @@ use f16_control::References;
 use f16_dynamics::StateVector;
 use mission_sim::integrate::Method;
 use mission_sim::{
-    Autonomy, BATCH_LANES, BatchRun, Guidance, LostLinkPolicy, Mission, ModalAutopilot, RunSummary,
-    SimSettings, Simulator, Trajectory, WaypointGuidance,
+    Autonomy, BATCH_LANES, BatchRun, Guidance, LostLinkPolicy, Mission, ModalAutopilot, Recording,
+    RowContents, RunSummary, SimSettings, Simulator, Trajectory, WaypointGuidance,
 };
 
 /// A run's result in a form compared bit for bit (`{:?}` of an `f64`
@@ -87,12 +87,16 @@ fn batch<G: Guidance>(sim: &mut Simulator<G>, samples: &[(u64, f64, f64)]) -> Ve
         })
         .collect();
     let mut out = vec![None; runs.len()];
-    sim.fly_batch(&runs, Some(RATE_HZ), |i, summary, record| {
-        let tr = record.trajectory.expect("recorded");
-        assert!(out[i].is_none(), "run {i} ended twice");
-        out[i] = Some(flown(&summary, record.waypoint_times_s, tr));
-        ControlFlow::Continue(())
-    })
+    sim.fly_batch(
+        &runs,
+        Some(Recording::full(RATE_HZ)),
+        |i, summary, record| {
+            let tr = record.trajectory.expect("recorded");
+            assert!(out[i].is_none(), "run {i} ended twice");
+            out[i] = Some(flown(&summary, record.waypoint_times_s, tr));
+            ControlFlow::Continue(())
+        },
+    )
     .unwrap();
     out.into_iter()
         .enumerate()
@@ -249,4 +253,67 @@ fn a_batch_told_to_stop_starts_no_further_run() {
     // The runs in the lanes when the first ended finish; no other starts.
     assert!(!ended.is_empty() && ended.len() <= BATCH_LANES, "{ended:?}");
     assert!(ended.iter().all(|&i| i < BATCH_LANES), "{ended:?}");
+}
+
+/// States-only rows (`RowContents::StatesOnly`, a sweep's minimum altitude)
+/// hold the bits of the full rows' time, states, link mask and target, with
+/// NaN for the rest, and the runs are unchanged.
+#[test]
+fn a_batch_recording_states_only_has_the_full_rows_states() {
+    let mission = Mission::paper_s1();
+    let mut sim = Simulator::new(&mission, mission.default_settings()).unwrap();
+    let all = samples();
+    let (full, summaries) = alone(&mut sim, &all);
+    let traces: Vec<LinkTrace> = all
+        .iter()
+        .map(|&(i, p_a, _)| {
+            let mut trace = LinkTrace::default();
+            sim.sample_trace(&link(&sim, p_a), SEED, i, &mut trace)
+                .unwrap();
+            trace
+        })
+        .collect();
+    let runs: Vec<BatchRun<'_>> = all
+        .iter()
+        .zip(&traces)
+        .map(|(&(i, _, eps), trace)| BatchRun {
+            trace,
+            eps_up_s: eps,
+            eps_down_s: eps,
+            master_seed: SEED,
+            sample_index: i,
+        })
+        .collect();
+    let mut got = vec![None; runs.len()];
+    sim.fly_batch(
+        &runs,
+        Some(Recording::states_only(RATE_HZ)),
+        |i, summary, record| {
+            let tr = record.trajectory.expect("recorded");
+            assert_eq!(tr.contents, RowContents::StatesOnly);
+            got[i] = Some((format!("{summary:?}"), tr.rows.clone()));
+            ControlFlow::Continue(())
+        },
+    )
+    .unwrap();
+    for (k, ((i, _, eps), got)) in all.iter().zip(got).enumerate() {
+        let (summary, rows) = got.unwrap_or_else(|| panic!("run {k} never ended"));
+        assert_eq!(summary, format!("{:?}", summaries[k]), "run {k}");
+        // The full rows of the same run alone.
+        let mut tr = Trajectory::new(RATE_HZ);
+        let l = link(&sim, all[k].1);
+        sim.fly_link(&l, *eps, *eps, SEED, *i, Some(&mut tr))
+            .unwrap();
+        assert_eq!(format!("{:?}", tr.rows), full[k].2, "run {k}");
+        assert_eq!(rows.len(), tr.rows.len(), "run {k}");
+        assert!(rows.len() > 1, "run {k}");
+        for (s, f) in rows.iter().zip(&tr.rows) {
+            assert_eq!(s.t_s.to_bits(), f.t_s.to_bits());
+            assert_eq!(s.x.map(f64::to_bits), f.x.map(f64::to_bits));
+            assert_eq!((s.link_on, s.target), (f.link_on, f.target));
+            assert!(s.integrators.iter().all(|v| v.is_nan()));
+            assert!(s.references.iter().chain(&s.control).all(|v| v.is_nan()));
+            assert!(f.control.iter().all(|v| v.is_finite()));
+        }
+    }
 }
