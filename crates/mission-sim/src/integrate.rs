@@ -322,6 +322,22 @@ impl<const N: usize> Stages<N> {
         }
     }
 
+    /// A new step of the same method (and error norm) from `(t, y)` with
+    /// `f0 = f(t, y)`, written in place of this one: the same as a new
+    /// [`Stages`], without building one and copying it (about a kilobyte
+    /// at the simulator's size). The last step's stage derivatives are left
+    /// behind; every stage overwrites its own before a point or the step's
+    /// end reads it.
+    #[inline(always)]
+    pub fn restart(&mut self, t: f64, y: &[f64; N], f0: &[f64; N], h: f64) {
+        self.t = t;
+        self.h = h;
+        self.y = *y;
+        self.k[0] = *f0;
+        self.y1 = *y;
+        self.taken = 0;
+    }
+
     /// The time (s) and state of the next stage's evaluation, or `None`
     /// when every stage has been taken. Always inlined (as are
     /// [`Stages::take`] and [`Stages::finish`]), so that a caller compiled

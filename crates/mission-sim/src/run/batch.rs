@@ -19,8 +19,7 @@ use f16_dynamics::real::{Real, WithFourLanes, with_four_lanes};
 
 use super::closed_loop::{Rhs, eval_lanes};
 use super::saturation::NO_LAW;
-use super::stepper::Computing;
-use super::stepper::Trial;
+use super::stepper::{Computing, Stepper, Trial};
 use super::{End, Finished, Progress, Run, RunBuffers, RunSetup};
 use crate::{Guidance, SIM_STATES, SimState};
 
@@ -85,6 +84,8 @@ impl<'a, G: Guidance + 'a, F: Feed<'a, G>, const W: usize> WithFourLanes
         let Self { feed, spare, .. } = self;
         let mut lanes: [Option<Lane<'a, G>>; W] = std::array::from_fn(|_| None);
         let mut jobs = 0;
+        // The feed has had none to give: it is not asked again.
+        let mut drained = false;
         // Fill every lane, then take rounds of stages until all are empty.
         for slot in &mut lanes {
             *slot = start_next(feed, spare, &mut jobs);
@@ -98,8 +99,9 @@ impl<'a, G: Guidance + 'a, F: Feed<'a, G>, const W: usize> WithFourLanes
                     feed.done(lane.job, &finished);
                     spare.push(finished.buffers);
                 }
-                if slot.is_none() {
+                if slot.is_none() && !drained {
                     *slot = start_next(feed, spare, &mut jobs);
+                    drained = slot.is_none();
                 }
             }
         }
@@ -194,16 +196,16 @@ fn take_pass<G: Guidance, T: Real, const W: usize>(lanes: &mut [Option<Lane<'_, 
 #[inline(always)]
 fn end_pass<G: Guidance>(lane: &mut Lane<'_, G>) -> Option<End> {
     let run = &mut lane.run;
-    let attempt = lane
+    let mut attempt = lane
         .computing
         .end_pass(&mut run.stepper, &mut run.lp, &run.now)?;
-    if let Progress::Ended(end) = run.conclude(&lane.trial, &attempt) {
+    if let Progress::Ended(end) = run.conclude(&lane.trial, &mut attempt) {
         return Some(end);
     }
     match run.next_trial() {
         Ok(trial) => {
             lane.trial = trial;
-            lane.computing = run.stepper.start_attempt(&run.lp, &run.now, trial);
+            Stepper::restart_attempt(&run.lp, &run.now, trial, &mut lane.computing);
             None
         }
         Err(end) => Some(end),

@@ -428,9 +428,12 @@ pub(crate) fn answer_lanes<G: Guidance, T: Real, const W: usize>(
     }
     if delayed.iter().any(Option::is_some) {
         // A lane with no delayed state computes the references at its own.
-        let xs: [T; NUM_STATES] = std::array::from_fn(|k| {
-            T::from_fn(|i| states[i].map_or_else(|| x[k].lane(i), |s| s[k]))
-        });
+        // (A loop: `array::from_fn` of the lanes' type is not inlined, and
+        // costs a call and a copy.)
+        let mut xs = [T::splat(0.0); NUM_STATES];
+        for (k, xk) in xs.iter_mut().enumerate() {
+            *xk = T::from_fn(|i| states[i].map_or_else(|| x[k].lane(i), |s| s[k]));
+        }
         let r = guidance.references_lanes(&delayed, &xs, &StateTrig::new(&xs));
         for (i, a) in answers.iter_mut().enumerate() {
             a.delayed = r.lane(i);

@@ -2,8 +2,6 @@
 //! from which the continuous station reads the delayed state `x(t - D)`
 //! and integrators, so the delay costs no accuracy.
 
-use std::collections::VecDeque;
-
 use super::state::AIRCRAFT_AND_INTEGRATORS;
 use crate::SIM_STATES;
 use crate::integrate::Segment;
@@ -12,10 +10,21 @@ use crate::integrate::Segment;
 /// all.
 const FRONT_SCAN: usize = 4;
 
+/// Forgotten segments at the front of the buffer before it is compacted
+/// (and at least as many as are held): each segment is then moved at most
+/// once more.
+const COMPACT_AFTER: usize = 64;
+
 /// The accepted steps' segments in time order, and the step being computed.
+///
+/// The segments held are `segs[first..]`, one contiguous slice (cheaper to
+/// read than a ring buffer's two): forgetting one moves `first` on, and the
+/// forgotten ones are dropped from the front once they are many.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct History {
-    segs: VecDeque<Segment<SIM_STATES>>,
+    segs: Vec<Segment<SIM_STATES>>,
+    /// The oldest segment held.
+    first: usize,
     /// The step being computed, read by its own corrector pass (a step
     /// longer than the delay reads its own interpolant), by the event
     /// searches inside it and by the trajectory sink.
@@ -26,7 +35,8 @@ impl History {
     /// An empty history with room for `n` segments.
     pub(crate) fn with_capacity(n: usize) -> Self {
         Self {
-            segs: VecDeque::with_capacity(n),
+            segs: Vec::with_capacity(n),
+            first: 0,
             tentative: None,
         }
     }
@@ -34,7 +44,14 @@ impl History {
     /// Forgets everything (a new run).
     pub(crate) fn clear(&mut self) {
         self.segs.clear();
+        self.first = 0;
         self.tentative = None;
+    }
+
+    /// The segments held, oldest first.
+    #[inline(always)]
+    fn held(&self) -> &[Segment<SIM_STATES>] {
+        &self.segs[self.first..]
     }
 
     /// The aircraft states and the controller integrators (the first
@@ -44,7 +61,8 @@ impl History {
     /// the history). NaN when there is nothing.
     #[inline(always)]
     pub(crate) fn read(&self, t_s: f64, out: &mut [f64; AIRCRAFT_AND_INTEGRATORS]) {
-        let seg = match (self.segs.back(), &self.tentative) {
+        let held = self.held();
+        let seg = match (held.last(), &self.tentative) {
             (Some(last), Some(tent)) if t_s > last.t1_s() => tent,
             (None, Some(tent)) => tent,
             (Some(last), _) if t_s >= last.t0_s => last,
@@ -53,12 +71,11 @@ impl History {
                 // kept end after the earliest delayed instant still read,
                 // so a step's reads fall in the first few (a binary search
                 // of them all costs more).
-                let (oldest, _) = self.segs.as_slices();
-                let k = oldest[..oldest.len().min(FRONT_SCAN)]
+                let k = held[..held.len().min(FRONT_SCAN)]
                     .iter()
                     .position(|s| s.t0_s > t_s)
-                    .unwrap_or_else(|| self.segs.partition_point(|s| s.t0_s <= t_s));
-                &self.segs[k.saturating_sub(1)]
+                    .unwrap_or_else(|| held.partition_point(|s| s.t0_s <= t_s));
+                &held[k.saturating_sub(1)]
             }
             (None, None) => {
                 *out = [f64::NAN; AIRCRAFT_AND_INTEGRATORS];
@@ -70,17 +87,24 @@ impl History {
 
     /// Appends an accepted step and forgets the segments that end before
     /// `keep_from_s`, always keeping one.
-    pub(crate) fn push(&mut self, seg: Segment<SIM_STATES>, keep_from_s: f64) {
-        self.segs.push_back(seg);
-        while self.segs.len() > 1 && self.segs.front().is_some_and(|s| s.t1_s() < keep_from_s) {
-            self.segs.pop_front();
+    pub(crate) fn push(&mut self, seg: &Segment<SIM_STATES>, keep_from_s: f64) {
+        self.segs.push(*seg);
+        let held = &self.segs[self.first..];
+        let forget = held[..held.len() - 1]
+            .iter()
+            .take_while(|s| s.t1_s() < keep_from_s)
+            .count();
+        self.first += forget;
+        if self.first >= COMPACT_AFTER.max(self.segs.len() - self.first) {
+            self.segs.drain(..self.first);
+            self.first = 0;
         }
     }
 
     /// Number of segments held.
     #[cfg(test)]
     pub(crate) fn len(&self) -> usize {
-        self.segs.len()
+        self.held().len()
     }
 }
 
@@ -106,9 +130,9 @@ mod tests {
         // Three steps of different lines: reads must pick the right one,
         // including exactly at the boundaries.
         let mut h = History::with_capacity(4);
-        h.push(line(0.0, 1.0, 0.0, 1.0), f64::NEG_INFINITY);
-        h.push(line(1.0, 0.5, 10.0, 2.0), f64::NEG_INFINITY);
-        h.push(line(1.5, 2.0, 100.0, 3.0), f64::NEG_INFINITY);
+        h.push(&line(0.0, 1.0, 0.0, 1.0), f64::NEG_INFINITY);
+        h.push(&line(1.0, 0.5, 10.0, 2.0), f64::NEG_INFINITY);
+        h.push(&line(1.5, 2.0, 100.0, 3.0), f64::NEG_INFINITY);
         let mut out = [0.0; AIRCRAFT_AND_INTEGRATORS];
         for (t, want) in [
             (0.25, 0.25),
@@ -134,7 +158,7 @@ mod tests {
         let n = 3 * FRONT_SCAN;
         for k in 0..n {
             let t0 = 0.5 * f64::from(u32::try_from(k).unwrap());
-            h.push(line(t0, 0.5, 100.0 * t0, 0.0), f64::NEG_INFINITY);
+            h.push(&line(t0, 0.5, 100.0 * t0, 0.0), f64::NEG_INFINITY);
         }
         let mut out = [0.0; AIRCRAFT_AND_INTEGRATORS];
         for j in 0..4 * n {
@@ -154,7 +178,7 @@ mod tests {
         h.tentative = Some(line(0.0, 1.0, 5.0, 1.0));
         h.read(0.5, &mut out);
         assert!((out[0] - 5.5).abs() < 1e-12);
-        h.push(line(0.0, 1.0, 0.0, 1.0), f64::NEG_INFINITY);
+        h.push(&line(0.0, 1.0, 0.0, 1.0), f64::NEG_INFINITY);
         h.tentative = Some(line(1.0, 1.0, 50.0, 0.0));
         h.read(1.0, &mut out);
         assert!((out[0] - 1.0).abs() < 1e-12, "the end of the accepted step");
@@ -170,12 +194,38 @@ mod tests {
         let mut h = History::with_capacity(4);
         for k in 0..10 {
             let t0 = f64::from(k);
-            h.push(line(t0, 1.0, 0.0, 1.0), t0 + 1.0 - 2.5);
+            h.push(&line(t0, 1.0, 0.0, 1.0), t0 + 1.0 - 2.5);
         }
         // The last push kept what ends at or after 9 - 1.5 = 7.5: [7, 8],
         // [8, 9] and [9, 10].
         assert_eq!(h.len(), 3);
-        h.push(line(10.0, 1.0, 0.0, 1.0), f64::INFINITY);
+        h.push(&line(10.0, 1.0, 0.0, 1.0), f64::INFINITY);
         assert_eq!(h.len(), 1, "one segment always stays");
+    }
+
+    #[test]
+    fn a_long_run_forgets_and_compacts_without_losing_a_held_segment() {
+        // Many more segments than the buffer keeps forgotten ones: after
+        // every push the held ones are those ending at or after the window
+        // and every instant among them reads its own segment.
+        let mut h = History::with_capacity(8);
+        let mut out = [0.0; AIRCRAFT_AND_INTEGRATORS];
+        for k in 0..5 * u32::try_from(COMPACT_AFTER).unwrap() {
+            let t0 = 0.25 * f64::from(k);
+            h.push(&line(t0, 0.25, 100.0 * t0, 0.0), t0 + 0.25 - 2.0);
+            // Kept: those ending at or after t0 - 1.75, the last nine.
+            let held = h.len();
+            assert!(
+                held == usize::try_from(k + 1).unwrap().min(9),
+                "k {k}: {held}"
+            );
+            assert!(h.first < COMPACT_AFTER.max(held) || h.first == 0);
+            for j in 0..held {
+                let t = t0 - 0.25 * f64::from(u32::try_from(j).unwrap()) + 0.1;
+                h.read(t, &mut out);
+                let want = 100.0 * (t0 - 0.25 * f64::from(u32::try_from(j).unwrap()));
+                assert!((out[0] - want).abs() < 1e-9, "k {k}, t {t}: {}", out[0]);
+            }
+        }
     }
 }

@@ -315,8 +315,8 @@ impl<'a, G: Guidance> Run<'a, G> {
                 Ok(trial) => trial,
                 Err(end) => return self.finish(end),
             };
-            let attempt = self.stepper.attempt(&mut self.lp, &self.now, &trial);
-            if let Progress::Ended(end) = self.conclude(&trial, &attempt) {
+            let mut attempt = self.stepper.attempt(&mut self.lp, &self.now, &trial);
+            if let Progress::Ended(end) = self.conclude(&trial, &mut attempt) {
                 return self.finish(end);
             }
         }

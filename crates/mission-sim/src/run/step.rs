@@ -36,8 +36,8 @@ impl<G: Guidance> Run<'_, G> {
         let Some(trial) = self.plan(stop) else {
             return Progress::Retry;
         };
-        let attempt = self.stepper.attempt(&mut self.lp, &self.now, &trial);
-        self.conclude(&trial, &attempt)
+        let mut attempt = self.stepper.attempt(&mut self.lp, &self.now, &trial);
+        self.conclude(&trial, &mut attempt)
     }
 
     /// The trial step towards `stop`, or `None` when a saturation switch
@@ -48,8 +48,9 @@ impl<G: Guidance> Run<'_, G> {
     }
 
     /// The computed trial step: rejected (retried smaller), redone to end
-    /// on an event found inside it, or accepted.
-    pub(super) fn conclude(&mut self, trial: &Trial, attempt: &Attempt) -> Progress {
+    /// on an event found inside it, or accepted. Its dense output is made
+    /// to end exactly on `t1` (in place: no copy of the segment).
+    pub(super) fn conclude(&mut self, trial: &Trial, attempt: &mut Attempt) -> Progress {
         let err = attempt.step.err;
         if self.stepper.rejects(err) {
             return match self.stepper.reject(trial, err) {
@@ -60,11 +61,10 @@ impl<G: Guidance> Run<'_, G> {
                 }
             };
         }
-        let mut seg = attempt.step.segment;
-        seg.h_s = trial.t1_s - trial.t0_s;
-        match self.review(trial, &attempt.watch, &seg) {
+        attempt.step.segment.h_s = trial.t1_s - trial.t0_s;
+        match self.review(trial, &attempt.watch, &attempt.step.segment) {
             Review::Redo => Progress::Retry,
-            Review::Accept(at_end) => self.accept(trial, attempt, &seg, at_end),
+            Review::Accept(at_end) => self.accept(trial, attempt, at_end),
         }
     }
 
@@ -179,14 +179,9 @@ impl<G: Guidance> Run<'_, G> {
 
     /// Accepts the step: records it, moves to its end, checks for failures
     /// and applies the switch and capture at its end.
-    fn accept(
-        &mut self,
-        trial: &Trial,
-        attempt: &Attempt,
-        seg: &Segment<SIM_STATES>,
-        at_end: AtEnd,
-    ) -> Progress {
+    fn accept(&mut self, trial: &Trial, attempt: &Attempt, at_end: AtEnd) -> Progress {
         let (t0, t1) = (trial.t0_s, trial.t1_s);
+        let seg = &attempt.step.segment;
         self.stepper.accept(trial, attempt.step.err);
         if self.lp.ctx.link.ok {
             self.on_time_s += t1 - t0;
@@ -196,7 +191,7 @@ impl<G: Guidance> Run<'_, G> {
         }
         let d_s = self.lp.ctx.delays.d_s;
         if d_s > 0.0 {
-            self.lp.hist.push(*seg, t1 - d_s - 1e-9);
+            self.lp.hist.push(seg, t1 - d_s - 1e-9);
         }
         let v_end = attempt.watch.last_v;
         let v_now = self.switches.v_now;

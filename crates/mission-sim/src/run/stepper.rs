@@ -85,6 +85,19 @@ struct Pass {
     corrector: bool,
 }
 
+impl Pass {
+    /// A new first pass of the same run's method over `h` from `now`, in
+    /// place of this one (as [`Stepper::pass`] builds it).
+    #[inline(always)]
+    fn restart<G: Guidance>(&mut self, lp: &ClosedLoop<'_, G>, now: &Now, h: f64) {
+        self.stages.restart(now.t, &now.y, &now.f0, h);
+        self.watch = StageWatch::default();
+        self.sat = lp.ctx.sat;
+        self.lim = lp.plant.limits();
+        self.corrector = false;
+    }
+}
+
 /// A trial step being computed, one right-hand-side evaluation at a time:
 /// [`Computing::point`] says where the next stage evaluates,
 /// [`Computing::take`] takes its derivative and unsaturated command, and
@@ -136,7 +149,7 @@ impl Computing {
         if self.overlap && !self.pass.corrector {
             stepper.corrector_passes += 1;
             lp.hist.tentative = Some(attempt.step.segment);
-            self.pass = stepper.pass(lp, now, self.h_s);
+            self.pass.restart(lp, now, self.h_s);
             self.pass.corrector = true;
             return None;
         }
@@ -221,6 +234,23 @@ impl Stepper {
         }
     }
 
+    /// [`Stepper::start_attempt`] of the same run's next trial step,
+    /// written in place of `computing` (the step just computed): the same
+    /// values, without building a [`Computing`] and copying it.
+    #[inline(always)]
+    pub(crate) fn restart_attempt<G: Guidance>(
+        lp: &ClosedLoop<'_, G>,
+        now: &Now,
+        trial: Trial,
+        computing: &mut Computing,
+    ) {
+        let d_s = lp.ctx.delays.d_s;
+        computing.h_s = trial.h_s;
+        computing.overlap = d_s > 0.0 && trial.t1_s - d_s > now.t;
+        computing.pass.restart(lp, now, trial.h_s);
+        computing.evals = 0;
+    }
+
     /// The trial step from `now`, to be computed one stage at a time.
     #[inline(always)]
     pub(crate) fn start_attempt<G: Guidance>(
@@ -291,15 +321,16 @@ impl Stepper {
             return;
         };
         let err = err.max(ERR_MIN);
-        let fac = pi_factor(err, self.err_old, self.just_rejected);
-        self.err_old = err.max(ERR_OLD_MIN);
-        self.just_rejected = false;
-        self.h_s = (if trial.lands && trial.h_s < self.h_s {
+        // A step clipped to land keeps its proposal: the factor (two `powf`)
+        // is computed only where it is used.
+        let h_s = if trial.lands && trial.h_s < self.h_s {
             self.h_s
         } else {
-            trial.h_s * fac
-        })
-        .min(h_max_s);
+            trial.h_s * pi_factor(err, self.err_old, self.just_rejected)
+        };
+        self.err_old = err.max(ERR_OLD_MIN);
+        self.just_rejected = false;
+        self.h_s = h_s.min(h_max_s);
     }
 
     /// The size proposed for the next step, s.
