@@ -140,6 +140,38 @@ pub trait Real:
     fn lane(self, i: usize) -> f64;
     /// The value whose lane `i` is `f(i)`.
     fn from_fn(f: impl FnMut(usize) -> f64) -> Self;
+    /// The first `N` values of each of the lanes' rows as lanes, a
+    /// transpose: element `k` holds `rows[i][k]` in lane `i` (a batch's
+    /// states as lanes). The same values as [`Real::from_fn`] per element;
+    /// a lane type may move them with fewer instructions.
+    ///
+    /// # Panics
+    /// If `rows` does not hold [`Real::LANES`] rows or one is shorter than
+    /// `N`.
+    #[inline(always)]
+    fn columns<const N: usize>(rows: &[&[f64]]) -> [Self; N] {
+        assert_eq!(rows.len(), Self::LANES, "one row per lane");
+        let mut out = [Self::splat(0.0); N];
+        for (k, o) in out.iter_mut().enumerate() {
+            *o = Self::from_fn(|i| rows[i][k]);
+        }
+        out
+    }
+    /// The inverse of [`Real::columns`]: lane `i` of `cols[k]` into
+    /// `rows[i][k]`, for `k < N`.
+    ///
+    /// # Panics
+    /// If `rows` does not hold [`Real::LANES`] rows or one is shorter than
+    /// `N`.
+    #[inline(always)]
+    fn write_rows<const N: usize>(cols: &[Self; N], rows: &mut [&mut [f64]]) {
+        assert_eq!(rows.len(), Self::LANES, "one row per lane");
+        for (i, row) in rows.iter_mut().enumerate() {
+            for (r, c) in row[..N].iter_mut().zip(cols) {
+                *r = c.lane(i);
+            }
+        }
+    }
     /// `f` applied to each lane: for what has no vector instruction.
     #[inline(always)]
     fn map(self, mut f: impl FnMut(f64) -> f64) -> Self {

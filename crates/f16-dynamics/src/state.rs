@@ -139,6 +139,43 @@ impl<T: Real> StateTrig<T> {
         }
     }
 
+    /// Every lane's sines and cosines, `W` being [`Real::LANES`] (as
+    /// [`StateTrig::lane`] of each, moved with [`Real::write_rows`]).
+    ///
+    /// # Panics
+    /// If `W` is not [`Real::LANES`].
+    #[inline(always)]
+    #[must_use]
+    pub fn lanes<const W: usize>(&self) -> [StateTrig; W] {
+        let t = self;
+        let cols = [
+            t.sin_alpha,
+            t.cos_alpha,
+            t.sin_beta,
+            t.cos_beta,
+            t.sin_phi,
+            t.cos_phi,
+            t.sin_theta,
+            t.cos_theta,
+            t.sin_psi,
+            t.cos_psi,
+        ];
+        let mut rows = [[0.0; 10]; W];
+        T::write_rows(&cols, &mut rows.each_mut().map(|r| &mut r[..]));
+        rows.map(|[sa, ca, sb, cb, sp, cp, st, ct, sy, cy]| StateTrig {
+            sin_alpha: sa,
+            cos_alpha: ca,
+            sin_beta: sb,
+            cos_beta: cb,
+            sin_phi: sp,
+            cos_phi: cp,
+            sin_theta: st,
+            cos_theta: ct,
+            sin_psi: sy,
+            cos_psi: cy,
+        })
+    }
+
     /// Lane `i`'s sines and cosines (of a batch's; the value itself for
     /// one run).
     #[inline(always)]

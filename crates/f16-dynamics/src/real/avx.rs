@@ -180,6 +180,70 @@ impl Real for Avx4 {
     fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
         Self::of([f(0), f(1), f(2), f(3)])
     }
+    /// Four columns at a time: four loads and the 4 x 4 transpose in
+    /// registers (`vunpcklpd`/`vunpckhpd`, `vperm2f128`); the rest by
+    /// [`Real::from_fn`].
+    #[inline(always)]
+    fn columns<const N: usize>(rows: &[&[f64]]) -> [Self; N] {
+        let [r0, r1, r2, r3] = rows else {
+            panic!("one row per lane: {} rows", rows.len());
+        };
+        let avx = simd().avx;
+        let quad = |r: &[f64], c: usize| -> __m256d {
+            let q: [f64; 4] = r[c..c + 4].try_into().unwrap_or_else(|_| unreachable!());
+            pulp::cast(q)
+        };
+        let mut out = [Self::splat(0.0); N];
+        let mut c = 0;
+        while c + 4 <= N {
+            let (a, b, e, d) = (quad(r0, c), quad(r1, c), quad(r2, c), quad(r3, c));
+            // [a0 b0 a2 b2], [a1 b1 a3 b3], [e0 d0 e2 d2], [e1 d1 e3 d3].
+            let (ab_even, ab_odd) = (avx._mm256_unpacklo_pd(a, b), avx._mm256_unpackhi_pd(a, b));
+            let (ed_even, ed_odd) = (avx._mm256_unpacklo_pd(e, d), avx._mm256_unpackhi_pd(e, d));
+            out[c] = Self(avx._mm256_permute2f128_pd::<0x20>(ab_even, ed_even));
+            out[c + 1] = Self(avx._mm256_permute2f128_pd::<0x20>(ab_odd, ed_odd));
+            out[c + 2] = Self(avx._mm256_permute2f128_pd::<0x31>(ab_even, ed_even));
+            out[c + 3] = Self(avx._mm256_permute2f128_pd::<0x31>(ab_odd, ed_odd));
+            c += 4;
+        }
+        for (k, o) in out.iter_mut().enumerate().skip(c) {
+            *o = Self::of([r0[k], r1[k], r2[k], r3[k]]);
+        }
+        out
+    }
+    /// Four columns at a time, transposed in registers as in
+    /// [`Real::columns`] (the 4 x 4 transpose is its own inverse) and
+    /// stored into the four rows; the rest lane by lane.
+    #[inline(always)]
+    fn write_rows<const N: usize>(cols: &[Self; N], rows: &mut [&mut [f64]]) {
+        let [r0, r1, r2, r3] = rows else {
+            panic!("one row per lane: {} rows", rows.len());
+        };
+        let avx = simd().avx;
+        let mut c = 0;
+        while c + 4 <= N {
+            let (a, b, e, d) = (cols[c].0, cols[c + 1].0, cols[c + 2].0, cols[c + 3].0);
+            let (ab_even, ab_odd) = (avx._mm256_unpacklo_pd(a, b), avx._mm256_unpackhi_pd(a, b));
+            let (ed_even, ed_odd) = (avx._mm256_unpacklo_pd(e, d), avx._mm256_unpackhi_pd(e, d));
+            let quads: [[f64; 4]; 4] = [
+                pulp::cast(avx._mm256_permute2f128_pd::<0x20>(ab_even, ed_even)),
+                pulp::cast(avx._mm256_permute2f128_pd::<0x20>(ab_odd, ed_odd)),
+                pulp::cast(avx._mm256_permute2f128_pd::<0x31>(ab_even, ed_even)),
+                pulp::cast(avx._mm256_permute2f128_pd::<0x31>(ab_odd, ed_odd)),
+            ];
+            for (row, q) in [&mut **r0, &mut **r1, &mut **r2, &mut **r3]
+                .into_iter()
+                .zip(&quads)
+            {
+                row[c..c + 4].copy_from_slice(q);
+            }
+            c += 4;
+        }
+        for (k, col) in cols.iter().enumerate().skip(c) {
+            let v = col.array();
+            (r0[k], r1[k], r2[k], r3[k]) = (v[0], v[1], v[2], v[3]);
+        }
+    }
     #[inline(always)]
     fn mask_from_fn(mut f: impl FnMut(usize) -> bool) -> Avx4Mask {
         let full = |h: bool| u64::from(h).wrapping_neg();
@@ -426,6 +490,50 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn columns_are_the_rows_transposed() {
+        if !available() {
+            return;
+        }
+        let rows: Vec<Vec<f64>> = (0..4)
+            .map(|i| (0..19).map(|k| f64::from(100 * i + k) + 0.25).collect())
+            .collect();
+        let rows: Vec<&[f64]> = rows.iter().map(Vec::as_slice).collect();
+        fn check<const N: usize>(rows: &[&[f64]]) {
+            let got: [Avx4; N] = Avx4::columns(rows);
+            for (k, g) in got.iter().enumerate() {
+                let want: [f64; 4] = std::array::from_fn(|i| rows[i][k]);
+                assert_eq!(
+                    g.array().map(f64::to_bits),
+                    want.map(f64::to_bits),
+                    "N {N}, k {k}"
+                );
+            }
+        }
+        check::<0>(&rows);
+        check::<3>(&rows);
+        check::<4>(&rows);
+        check::<13>(&rows);
+        check::<19>(&rows);
+        // Back: the rows again, the elements past `N` untouched.
+        fn back<const N: usize>(rows: &[&[f64]]) {
+            let cols: [Avx4; N] = Avx4::columns(rows);
+            let mut out = [[-1.0; 19]; 4];
+            let mut refs: Vec<&mut [f64]> = out.iter_mut().map(|r| &mut r[..]).collect();
+            Avx4::write_rows(&cols, &mut refs);
+            for (i, r) in out.iter().enumerate() {
+                for (k, v) in r.iter().enumerate() {
+                    let want = if k < N { rows[i][k] } else { -1.0 };
+                    assert_eq!(v.to_bits(), want.to_bits(), "N {N}, row {i}, k {k}");
+                }
+            }
+        }
+        back::<3>(&rows);
+        back::<10>(&rows);
+        back::<13>(&rows);
+        back::<19>(&rows);
     }
 
     #[test]

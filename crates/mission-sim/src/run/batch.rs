@@ -34,7 +34,7 @@ const MIN_FULL_LANES: usize = 2;
 /// Where a batch's runs come from and where they go.
 pub(crate) trait Feed<'a, G> {
     /// The next run, over the buffers a finished run handed back; `None`
-    /// when there is none.
+    /// when there is none (and then none later: the batch asks no more).
     fn next(&mut self, buffers: RunBuffers) -> Option<RunSetup<'a, G>>;
 
     /// Run `job` (numbered from 0 in the order [`Feed::next`] gave them)

@@ -19,7 +19,7 @@
 
 use f16_control::References;
 use f16_dynamics::real::Real;
-use f16_dynamics::{ControlVector, Derivatives, NUM_CONTROLS, NUM_STATES, StateTrig};
+use f16_dynamics::{ControlVector, NUM_CONTROLS, NUM_STATES, StateTrig};
 
 use super::continuous_station::{Delays, PreHistory, Targets};
 use super::control::{Control, Plan, answer_lanes};
@@ -93,18 +93,20 @@ impl<G: Guidance> Rhs<'_, G> {
             .model
             .derivatives_with_trig(&x, &control.u, &trig);
         let measured = self.plant.llc.measured_ps_nyr(&x, &d);
-        self.finish_eval(y, &control, &d, measured, dy)
+        dy[..NUM_STATES].copy_from_slice(&d.xdot);
+        self.finish_eval(y, &control, d.nz_g, measured, dy)
     }
 
-    /// The derivative into `dy` and what the loop computed, from the
-    /// control side `control` at `y`, the aircraft's derivative `d` under
-    /// its command and the measured `(ps, Ny + r)` there.
+    /// The rest of the derivative into `dy`, whose aircraft part holds the
+    /// aircraft's derivative already, and what the loop computed, from the
+    /// control side `control` at `y` and the aircraft's `Nz` (g) and
+    /// measured `(ps, Ny + r)` under its command.
     #[inline]
     fn finish_eval(
         &self,
         y: &SimState,
         control: &Control,
-        d: &Derivatives,
+        nz_g: f64,
         (ps, ny_r): (f64, f64),
         dy: &mut SimState,
     ) -> Aux {
@@ -117,7 +119,6 @@ impl<G: Guidance> Rhs<'_, G> {
             fallback,
             v,
         } = *control;
-        dy[..NUM_STATES].copy_from_slice(&d.xdot);
         let station_frame =
             c.frame.is_some() && self.plant.settings.autonomy == Autonomy::RemotePilot;
         if station_frame {
@@ -126,13 +127,13 @@ impl<G: Guidance> Rhs<'_, G> {
             dy[INTEGRATORS + 1] = 0.0;
             dy[INTEGRATORS + 2] = 0.0;
         } else {
-            dy[INTEGRATORS] = d.nz_g - d_i_refs.nz_g;
+            dy[INTEGRATORS] = nz_g - d_i_refs.nz_g;
             dy[INTEGRATORS + 1] = ps - d_i_refs.ps_radps;
             dy[INTEGRATORS + 2] = ny_r - d_i_refs.ny_r;
         }
         let f = FALLBACK_INTEGRATORS;
         if let Some(lr) = fallback {
-            dy[f] = d.nz_g - lr.nz_g;
+            dy[f] = nz_g - lr.nz_g;
             dy[f + 1] = ps - lr.ps_radps;
             dy[f + 2] = ny_r - lr.ny_r;
         } else {
@@ -162,8 +163,11 @@ impl<G: Guidance> Rhs<'_, G> {
 /// the station's delayed states); the rest of the control side
 /// ([`Rhs::plan`], [`Rhs::control_from`]) run by run.
 /// Each lane has the bits of [`Rhs::eval`] of its run alone. An empty lane
-/// (`None`) computes the aircraft at its `y` under the first run's command,
-/// and its `dy` and `v` are left as they are.
+/// (`None`) computes the aircraft at its `y` under the first run's command;
+/// its `dy` is scratch (the aircraft part written, the rest left) and its
+/// `v` is left as it is. The states and commands move into the lanes and
+/// the derivatives out of them by [`Real::columns`] and
+/// [`Real::write_rows`] (transposes in registers).
 ///
 /// Always inlined, so that the lanes compile to the vector instructions of
 /// the batch's [`pulp::Arch::dispatch`].
@@ -178,7 +182,8 @@ pub(crate) fn eval_lanes<G: Guidance, T: Real, const W: usize>(
     dy: &mut [SimState; W],
     v: &mut [ControlVector; W],
 ) {
-    let xl: [T; NUM_STATES] = std::array::from_fn(|k| T::from_fn(|i| y[i][k]));
+    let rows: [&[f64]; W] = std::array::from_fn(|i| &y[i][..]);
+    let xl: [T; NUM_STATES] = T::columns(&rows);
     let trig = StateTrig::new(&xl);
     let mut plans: [Option<Plan>; W] = [None; W];
     let mut plant: Option<&Plant<G>> = None;
@@ -192,25 +197,32 @@ pub(crate) fn eval_lanes<G: Guidance, T: Real, const W: usize>(
     let Some(plant) = plant else {
         panic!("a batch's evaluation with no run");
     };
-    let answers = answer_lanes(&plant.guidance, &plans, &xl, &trig);
+    let answers = answer_lanes(&plant.guidance, &plans, (&xl, &rows), &trig);
+    let trigs: [StateTrig; W] = trig.lanes();
     let mut controls: [Option<Control>; W] = [None; W];
     for (i, (r, plan)) in rhs.iter().zip(&plans).enumerate() {
         if let (Some(r), Some(plan)) = (r, plan) {
             let x = aircraft(&y[i]);
-            controls[i] = Some(r.control_from(plan, &y[i], &x, &trig.lane(i), &answers[i]));
+            controls[i] = Some(r.control_from(plan, &y[i], &x, &trigs[i], &answers[i]));
         }
     }
     let Some(first) = controls.iter().flatten().next() else {
         unreachable!("a run's lane without a control side");
     };
     let u: [&ControlVector; W] = std::array::from_fn(|i| &controls[i].as_ref().unwrap_or(first).u);
-    let ul: [T; NUM_CONTROLS] = std::array::from_fn(|k| T::from_fn(|i| u[i][k]));
+    let u_rows: [&[f64]; W] = u.map(|u| &u[..]);
+    let ul: [T; NUM_CONTROLS] = T::columns(&u_rows);
     let d = plant.model.derivatives_lanes(&xl, &ul, &trig);
     let (ps, ny_r) = plant.llc.measured_ps_nyr(&xl, &d);
+    // Every lane's aircraft derivative into its `dy` at once (an empty
+    // lane's `dy` is scratch).
+    T::write_rows(&d.xdot, &mut dy.each_mut().map(|r| &mut r[..]));
     for (i, (r, c)) in rhs.iter().zip(&controls).enumerate() {
         if let (Some(r), Some(c)) = (r, c) {
             let measured = (ps.lane(i), ny_r.lane(i));
-            v[i] = r.finish_eval(&y[i], c, &d.lane(i), measured, &mut dy[i]).v;
+            v[i] = r
+                .finish_eval(&y[i], c, d.nz_g.lane(i), measured, &mut dy[i])
+                .v;
         }
     }
 }

@@ -397,14 +397,15 @@ impl<G: Guidance> Rhs<'_, G> {
 }
 
 /// The guidance law's answers to a batch's plans, over the lanes: at the
-/// current states `x` (sines and cosines `trig`) and at the station's
-/// delayed states, lane `i` being run `plans[i]`'s (the bits of
-/// [`Rhs::control`]'s answers for that run alone).
+/// current states `x` (the lanes of the rows `own`; sines and cosines
+/// `trig`) and at the station's delayed states, lane `i` being run
+/// `plans[i]`'s (the bits of [`Rhs::control`]'s answers for that run
+/// alone).
 #[inline(always)]
 pub(crate) fn answer_lanes<G: Guidance, T: Real, const W: usize>(
     guidance: &G,
     plans: &[Option<Plan>; W],
-    x: &[T; NUM_STATES],
+    (x, own): (&[T; NUM_STATES], &[&[f64]; W]),
     trig: &StateTrig<T>,
 ) -> [Answers; W] {
     let mut now = [None; W];
@@ -428,12 +429,8 @@ pub(crate) fn answer_lanes<G: Guidance, T: Real, const W: usize>(
     }
     if delayed.iter().any(Option::is_some) {
         // A lane with no delayed state computes the references at its own.
-        // (A loop: `array::from_fn` of the lanes' type is not inlined, and
-        // costs a call and a copy.)
-        let mut xs = [T::splat(0.0); NUM_STATES];
-        for (k, xk) in xs.iter_mut().enumerate() {
-            *xk = T::from_fn(|i| states[i].map_or_else(|| x[k].lane(i), |s| s[k]));
-        }
+        let rows: [&[f64]; W] = std::array::from_fn(|i| states[i].map_or(own[i], |s| &s[..]));
+        let xs: [T; NUM_STATES] = T::columns(&rows);
         let r = guidance.references_lanes(&delayed, &xs, &StateTrig::new(&xs));
         for (i, a) in answers.iter_mut().enumerate() {
             a.delayed = r.lane(i);
