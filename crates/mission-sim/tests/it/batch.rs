@@ -65,7 +65,13 @@ fn alone<G: Guidance>(
         .unzip()
 }
 
-fn batch<G: Guidance>(sim: &mut Simulator<G>, samples: &[(u64, f64, f64)]) -> Vec<Flown> {
+/// The samples flown in one `fly_batch`, recorded as `recording` says: each
+/// run's summary, capture times and trajectory, in the samples' order.
+fn fly_batched<G: Guidance>(
+    sim: &mut Simulator<G>,
+    samples: &[(u64, f64, f64)],
+    recording: Recording,
+) -> Vec<(RunSummary, Vec<f64>, Trajectory)> {
     let traces: Vec<LinkTrace> = samples
         .iter()
         .map(|&(i, p_a, _)| {
@@ -87,20 +93,23 @@ fn batch<G: Guidance>(sim: &mut Simulator<G>, samples: &[(u64, f64, f64)]) -> Ve
         })
         .collect();
     let mut out = vec![None; runs.len()];
-    sim.fly_batch(
-        &runs,
-        Some(Recording::full(RATE_HZ)),
-        |i, summary, record| {
-            let tr = record.trajectory.expect("recorded");
-            assert!(out[i].is_none(), "run {i} ended twice");
-            out[i] = Some(flown(&summary, record.waypoint_times_s, tr));
-            ControlFlow::Continue(())
-        },
-    )
+    sim.fly_batch(&runs, Some(recording), |i, summary, record| {
+        let tr = record.trajectory.expect("recorded");
+        assert!(out[i].is_none(), "run {i} ended twice");
+        out[i] = Some((summary, record.waypoint_times_s.to_vec(), tr.clone()));
+        ControlFlow::Continue(())
+    })
     .unwrap();
     out.into_iter()
         .enumerate()
         .map(|(i, f)| f.unwrap_or_else(|| panic!("run {i} never ended")))
+        .collect()
+}
+
+fn batch<G: Guidance>(sim: &mut Simulator<G>, samples: &[(u64, f64, f64)]) -> Vec<Flown> {
+    fly_batched(sim, samples, Recording::full(RATE_HZ))
+        .iter()
+        .map(|(summary, captures, tr)| flown(summary, captures, tr))
         .collect()
 }
 
@@ -264,41 +273,15 @@ fn a_batch_recording_states_only_has_the_full_rows_states() {
     let mut sim = Simulator::new(&mission, mission.default_settings()).unwrap();
     let all = samples();
     let (full, summaries) = alone(&mut sim, &all);
-    let traces: Vec<LinkTrace> = all
-        .iter()
-        .map(|&(i, p_a, _)| {
-            let mut trace = LinkTrace::default();
-            sim.sample_trace(&link(&sim, p_a), SEED, i, &mut trace)
-                .unwrap();
-            trace
-        })
-        .collect();
-    let runs: Vec<BatchRun<'_>> = all
-        .iter()
-        .zip(&traces)
-        .map(|(&(i, _, eps), trace)| BatchRun {
-            trace,
-            eps_up_s: eps,
-            eps_down_s: eps,
-            master_seed: SEED,
-            sample_index: i,
-        })
-        .collect();
-    let mut got = vec![None; runs.len()];
-    sim.fly_batch(
-        &runs,
-        Some(Recording::states_only(RATE_HZ)),
-        |i, summary, record| {
-            let tr = record.trajectory.expect("recorded");
-            assert_eq!(tr.contents, RowContents::StatesOnly);
-            got[i] = Some((format!("{summary:?}"), tr.rows.clone()));
-            ControlFlow::Continue(())
-        },
-    )
-    .unwrap();
-    for (k, ((i, _, eps), got)) in all.iter().zip(got).enumerate() {
-        let (summary, rows) = got.unwrap_or_else(|| panic!("run {k} never ended"));
-        assert_eq!(summary, format!("{:?}", summaries[k]), "run {k}");
+    let got = fly_batched(&mut sim, &all, Recording::states_only(RATE_HZ));
+    for (k, ((i, _, eps), (summary, _, states))) in all.iter().zip(got).enumerate() {
+        assert_eq!(states.contents, RowContents::StatesOnly);
+        let rows = states.rows;
+        assert_eq!(
+            format!("{summary:?}"),
+            format!("{:?}", summaries[k]),
+            "run {k}"
+        );
         // The full rows of the same run alone.
         let mut tr = Trajectory::new(RATE_HZ);
         let l = link(&sim, all[k].1);
