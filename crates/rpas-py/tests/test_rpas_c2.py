@@ -12,6 +12,7 @@ import os
 import signal
 import subprocess
 import threading
+import time
 from pathlib import Path
 
 import pytest
@@ -164,11 +165,21 @@ def test_sweep_reads_with_pandas_and_polars_and_has_an_envelope(tmp_path):
 def test_ctrl_c_stops_a_sweep_cleanly_and_resume_completes_it(tmp_path):
     out = tmp_path / "interrupted"
     n = 1500
-    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
-    timer.start()
+
+    # Ctrl-C once the first chunk is written, not after a fixed time: a
+    # fast enough sweep of n samples ends within any fixed delay (the lane
+    # batches made this one finish in under the 1 s it used to be given).
+    def interrupt_after_the_first_chunk():
+        deadline = time.monotonic() + 120.0
+        while time.monotonic() < deadline and not any((out / "chunks").glob("*.parquet")):
+            time.sleep(0.002)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    killer = threading.Thread(target=interrupt_after_the_first_chunk, daemon=True)
+    killer.start()
     with pytest.raises(KeyboardInterrupt):
         rpas_c2.sweep("paper-s2", samples=n, seed=9, out=out, threads=1, progress=False, chunk_size=10)
-    timer.cancel()
+    killer.join()
     assert (out / "manifest.json").exists()
     with pytest.raises(ValueError, match="missing"):
         rpas_c2.read_sweep(out)  # incomplete
