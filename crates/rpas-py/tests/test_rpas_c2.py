@@ -166,20 +166,28 @@ def test_ctrl_c_stops_a_sweep_cleanly_and_resume_completes_it(tmp_path):
     out = tmp_path / "interrupted"
     n = 1500
 
-    # Ctrl-C once the first chunk is written, not after a fixed time: a
-    # fast enough sweep of n samples ends within any fixed delay (the lane
-    # batches made this one finish in under the 1 s it used to be given).
+    # Ctrl-C once the first chunk is written (not after a fixed time, which
+    # depends on how fast the sweep starts).
     def interrupt_after_the_first_chunk():
         deadline = time.monotonic() + 120.0
         while time.monotonic() < deadline and not any((out / "chunks").glob("*.parquet")):
             time.sleep(0.002)
         os.kill(os.getpid(), signal.SIGINT)
 
-    killer = threading.Thread(target=interrupt_after_the_first_chunk, daemon=True)
-    killer.start()
-    with pytest.raises(KeyboardInterrupt):
-        rpas_c2.sweep("paper-s2", samples=n, seed=9, out=out, threads=1, progress=False, chunk_size=10)
-    killer.join()
+    # Python turns SIGINT into KeyboardInterrupt only if the process did not
+    # inherit it ignored; a test runner started as a background job of a
+    # non-interactive shell does inherit it so (the sweep then runs to the
+    # end): the handler is set here for the test.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        killer = threading.Thread(target=interrupt_after_the_first_chunk, daemon=True)
+        killer.start()
+        with pytest.raises(KeyboardInterrupt):
+            rpas_c2.sweep("paper-s2", samples=n, seed=9, out=out, threads=1, progress=False,
+                          chunk_size=10)
+        killer.join()
+    finally:
+        signal.signal(signal.SIGINT, previous)
     assert (out / "manifest.json").exists()
     with pytest.raises(ValueError, match="missing"):
         rpas_c2.read_sweep(out)  # incomplete
