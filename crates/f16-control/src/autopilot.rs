@@ -427,6 +427,27 @@ impl WaypointAutopilotSettings {
         (phi_cmd - x[idx::PHI]) * self.roll_gain - x[idx::P] * self.roll_rate_gain
     }
 
+    /// The references once the last waypoint is reached: wings level,
+    /// holding its altitude, at `throttle`. A method, not a closure: a
+    /// closure called twice is left out of line, and out of line it is not
+    /// compiled for a batch's vector instructions (each lane operation
+    /// becomes a call).
+    #[inline(always)]
+    fn done_references<T: Real>(
+        &self,
+        target: &WaypointTarget<T>,
+        x: &[T; NUM_STATES],
+        trig: &StateTrig<T>,
+        throttle: T,
+    ) -> References<T> {
+        References {
+            nz_g: self.clip_nz(self.nz_altitude(x, trig, target.alt_ft)),
+            ps_radps: self.roll_rate_command(x, T::splat(0.0)),
+            ny_r: T::splat(0.0),
+            throttle,
+        }
+    }
+
     /// The inner-loop references towards `target` at state `x`, whose
     /// sines and cosines are `trig` (= [`StateTrig::new`]`(x)`).
     #[inline(always)]
@@ -439,15 +460,8 @@ impl WaypointAutopilotSettings {
     ) -> References<T> {
         let zero = T::splat(0.0);
         let throttle = self.throttle(x);
-        // Done: wings level, hold the last waypoint's altitude.
-        let done = || References {
-            nz_g: self.clip_nz(self.nz_altitude(x, trig, target.alt_ft)),
-            ps_radps: self.roll_rate_command(x, zero),
-            ny_r: zero,
-            throttle,
-        };
         if T::all(target.done) {
-            return done();
+            return self.done_references(target, x, trig, throttle);
         }
         let psi_cmd = heading_command_rad_of(target.east_ft, target.north_ft, x);
         let phi_cmd = self.bank_command_rad(x, psi_cmd);
@@ -472,7 +486,7 @@ impl WaypointAutopilotSettings {
         if !T::any(target.done) {
             return flying;
         }
-        let d = done();
+        let d = self.done_references(target, x, trig, throttle);
         References {
             nz_g: T::select(target.done, d.nz_g, flying.nz_g),
             ps_radps: T::select(target.done, d.ps_radps, flying.ps_radps),
