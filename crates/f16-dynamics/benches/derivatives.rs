@@ -8,7 +8,9 @@ use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use f16_dynamics::real::{Lanes, Real, WithFourLanes, with_four_lanes};
+use f16_dynamics::real::{
+    Lanes, Real, WithLanes, widest_lanes, with_four_lanes, with_widest_lanes,
+};
 use f16_dynamics::{AeroInputs, AeroModel, F16, NUM_CONTROLS, NUM_STATES, RTOD, StateTrig};
 use pulp::{Simd, WithSimd};
 
@@ -84,24 +86,24 @@ impl<const N: usize> WithSimd for Batches<N> {
     }
 }
 
-/// `evals` run-evaluations as batches of four lanes of the type
-/// [`with_four_lanes`] chooses (the simulator's batches), and the time
+/// `evals` run-evaluations as batches of the type [`with_four_lanes`] or
+/// [`with_widest_lanes`] chooses (the simulator's batches), and the time
 /// they took.
-struct FourBatches {
+struct TypeBatches {
     model: F16,
     evals: u64,
 }
 
-impl WithFourLanes for FourBatches {
+impl WithLanes for TypeBatches {
     type Output = Duration;
 
     #[inline(always)]
-    fn with<T: Real>(self) -> Duration {
+    fn with<T: Real, const W: usize>(self) -> Duration {
         let runs = runs();
         let x: [T; NUM_STATES] = std::array::from_fn(|k| T::from_fn(|i| runs[i].0[k]));
         let u: [T; NUM_CONTROLS] = std::array::from_fn(|k| T::from_fn(|i| runs[i].1[k]));
         let start = Instant::now();
-        for _ in 0..self.evals.div_ceil(4) {
+        for _ in 0..self.evals.div_ceil(W as u64) {
             let x = black_box(&x);
             let d = self.model.derivatives_lanes(x, &u, &StateTrig::new(x));
             black_box(&d);
@@ -112,9 +114,11 @@ impl WithFourLanes for FourBatches {
 
 /// Time per run of one right-hand-side evaluation (the model and the
 /// sines and cosines of its state) at width 1 (one run alone), 4 and 8
-/// (`Lanes`, vector instructions left to the compiler) and 4 in the type
-/// the simulator's batches use (`width-4-batch`: AVX instructions where
-/// the CPU has AVX2); one dispatch per measurement, none per evaluation.
+/// (`Lanes`, vector instructions left to the compiler), 4 in the type the
+/// simulator's batches use without AVX-512 (`width-4-batch`: AVX
+/// instructions where the CPU has AVX2) and, where the CPU has AVX-512, 8
+/// in the type they use there (`width-8-batch`); one dispatch per
+/// measurement, none per evaluation.
 fn lanes(c: &mut Criterion) {
     let arch = pulp::Arch::new();
     let mut group = c.benchmark_group("lanes");
@@ -136,8 +140,13 @@ fn lanes(c: &mut Criterion) {
             b.iter_custom(|evals| arch.dispatch(Batches::<8> { model, evals }));
         });
         group.bench_function(format!("{}/width-4-batch", aero.name()), |b| {
-            b.iter_custom(|evals| with_four_lanes(FourBatches { model, evals }));
+            b.iter_custom(|evals| with_four_lanes(TypeBatches { model, evals }));
         });
+        if widest_lanes() == 8 {
+            group.bench_function(format!("{}/width-8-batch", aero.name()), |b| {
+                b.iter_custom(|evals| with_widest_lanes(TypeBatches { model, evals }));
+            });
+        }
     }
     group.finish();
 }

@@ -27,8 +27,10 @@
 //! long stretches of arithmetic and computes them lane by lane). For four
 //! lanes, [`with_four_lanes`] hands an operation written over `T: Real` a
 //! type whose operations are the AVX instructions themselves where the CPU
-//! has AVX2 (and [`Lanes`]`<4>` elsewhere): the simulator's batches run
-//! through it, once per worker. Keep the code such an operation calls
+//! has AVX2 (and [`Lanes`]`<4>` elsewhere); [`with_widest_lanes`] hands it
+//! eight lanes in one AVX-512 register where the CPU has AVX-512, else
+//! those four: the simulator's batches run through it, once per worker.
+//! Keep the code such an operation calls
 //! `#[inline(always)]`, as the model is, and without closures on the hot
 //! path (a closure may be left out of line, and out of line it is not
 //! compiled for the chosen instructions).
@@ -51,9 +53,11 @@ use std::fmt::Debug;
 
 #[cfg(target_arch = "x86_64")]
 mod avx;
-mod four;
+#[cfg(target_arch = "x86_64")]
+mod avx512;
+mod dispatch;
 
-pub use four::{WithFourLanes, with_four_lanes};
+pub use dispatch::{WithLanes, widest_lanes, with_four_lanes, with_widest_lanes};
 use std::ops::{
     Add, AddAssign, BitAnd, BitOr, BitXor, Div, DivAssign, Mul, MulAssign, Neg, Not, Sub, SubAssign,
 };

@@ -52,6 +52,6 @@ pub use settings::{
     Station,
 };
 pub use simulator::{
-    BATCH_LANES, BatchRecord, BatchRun, SIM_STATES, SimError, SimState, Simulator,
+    BatchRecord, BatchRun, SIM_STATES, SimError, SimState, Simulator, batch_lanes,
 };
 pub use trajectory::{Recording, RowContents, Trajectory, TrajectoryRow};

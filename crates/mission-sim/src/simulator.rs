@@ -101,12 +101,14 @@ pub struct Simulator<G = WaypointGuidance> {
     lane_buffers: Vec<RunBuffers>,
 }
 
-/// Runs flown side by side by [`Simulator::fly_batch`]: the lanes of one
-/// batch of SIMD instructions. Four: on AVX-512 the model costs the same
-/// per run at four lanes as at eight (363 and 373 ns, issue 25 step 1),
-/// and with four the batch's instructions are fewest on AVX2 (callgrind,
-/// `docs/performance.md`); fewer lanes also empty less at a batch's end.
-pub const BATCH_LANES: usize = 4;
+/// How many runs [`Simulator::fly_batch`] flies side by side on this CPU:
+/// the lanes of one SIMD register, eight where the CPU has AVX-512, else
+/// four ([`f16_dynamics::real::widest_lanes`]). The width changes how fast
+/// a batch flies, never a run's bits.
+#[must_use]
+pub fn batch_lanes() -> usize {
+    f16_dynamics::real::widest_lanes()
+}
 
 /// One run of a batch ([`Simulator::fly_batch`]).
 #[derive(Debug, Clone, Copy)]
@@ -270,7 +272,7 @@ impl<G: Guidance> Simulator<G> {
         Ok(())
     }
 
-    /// Flies `runs` side by side, [`BATCH_LANES`] at a time: the stages of
+    /// Flies `runs` side by side, [`batch_lanes`] at a time: the stages of
     /// their steps are evaluated together, the aircraft model over the
     /// lanes of one set of SIMD instructions (the widest this CPU has),
     /// everything else run by run. Each run's summary and record are bit
@@ -322,7 +324,7 @@ impl<G: Guidance> Simulator<G> {
             trajectory,
             done: &mut done,
         };
-        fly_batch::<G, _, BATCH_LANES>(&mut feed, &mut self.lane_buffers);
+        fly_batch::<G, _>(&mut feed, &mut self.lane_buffers);
         Ok(())
     }
 

@@ -31,13 +31,40 @@ use super::Real;
 
 /// The AVX2 token of a CPU known to have AVX2 (see the module docs).
 #[inline(always)]
-fn simd() -> V3 {
-    // SAFETY: only called by the operations of `Avx4` and `Avx4Mask`,
-    // whose values exist only where `V3::try_new` succeeded (module docs).
+pub(super) fn simd() -> V3 {
+    // SAFETY: only called by the operations of `Avx4` and `Avx4Mask` (and
+    // of `super::avx512::Avx8`, which exists only where AVX-512, and so
+    // AVX2, was found), whose values exist only where `V3::try_new`
+    // succeeded (module docs).
     #[allow(unsafe_code)]
     unsafe {
         V3::new_unchecked()
     }
+}
+
+/// Elements `c..c + 4` of `row`.
+#[inline(always)]
+pub(super) fn quad(row: &[f64], c: usize) -> [f64; 4] {
+    row[c..c + 4]
+        .try_into()
+        .unwrap_or_else(|_| unreachable!("four elements"))
+}
+
+/// The 4 x 4 transpose of `rows` in registers: element `k` of the result
+/// holds element `k` of each row, row `i` in lane `i` (`vunpcklpd` and
+/// `vunpckhpd`, then `vperm2f128`). Its own inverse.
+#[inline(always)]
+pub(super) fn transpose4([a, b, e, d]: [__m256d; 4]) -> [__m256d; 4] {
+    let avx = simd().avx;
+    // [a0 b0 a2 b2], [a1 b1 a3 b3], [e0 d0 e2 d2], [e1 d1 e3 d3].
+    let (ab_even, ab_odd) = (avx._mm256_unpacklo_pd(a, b), avx._mm256_unpackhi_pd(a, b));
+    let (ed_even, ed_odd) = (avx._mm256_unpacklo_pd(e, d), avx._mm256_unpackhi_pd(e, d));
+    [
+        avx._mm256_permute2f128_pd::<0x20>(ab_even, ed_even),
+        avx._mm256_permute2f128_pd::<0x20>(ab_odd, ed_odd),
+        avx._mm256_permute2f128_pd::<0x31>(ab_even, ed_even),
+        avx._mm256_permute2f128_pd::<0x31>(ab_odd, ed_odd),
+    ]
 }
 
 /// Four runs' values in one 256-bit register: lane `i` is run `i`'s value.
@@ -188,22 +215,14 @@ impl Real for Avx4 {
         let [r0, r1, r2, r3] = rows else {
             panic!("one row per lane: {} rows", rows.len());
         };
-        let avx = simd().avx;
-        let quad = |r: &[f64], c: usize| -> __m256d {
-            let q: [f64; 4] = r[c..c + 4].try_into().unwrap_or_else(|_| unreachable!());
-            pulp::cast(q)
-        };
+        let load = |r: &[f64], c: usize| -> __m256d { pulp::cast(quad(r, c)) };
         let mut out = [Self::splat(0.0); N];
         let mut c = 0;
         while c + 4 <= N {
-            let (a, b, e, d) = (quad(r0, c), quad(r1, c), quad(r2, c), quad(r3, c));
-            // [a0 b0 a2 b2], [a1 b1 a3 b3], [e0 d0 e2 d2], [e1 d1 e3 d3].
-            let (ab_even, ab_odd) = (avx._mm256_unpacklo_pd(a, b), avx._mm256_unpackhi_pd(a, b));
-            let (ed_even, ed_odd) = (avx._mm256_unpacklo_pd(e, d), avx._mm256_unpackhi_pd(e, d));
-            out[c] = Self(avx._mm256_permute2f128_pd::<0x20>(ab_even, ed_even));
-            out[c + 1] = Self(avx._mm256_permute2f128_pd::<0x20>(ab_odd, ed_odd));
-            out[c + 2] = Self(avx._mm256_permute2f128_pd::<0x31>(ab_even, ed_even));
-            out[c + 3] = Self(avx._mm256_permute2f128_pd::<0x31>(ab_odd, ed_odd));
+            let t = transpose4([load(r0, c), load(r1, c), load(r2, c), load(r3, c)]);
+            for (o, t) in out[c..c + 4].iter_mut().zip(t) {
+                *o = Self(t);
+            }
             c += 4;
         }
         for (k, o) in out.iter_mut().enumerate().skip(c) {
@@ -219,23 +238,14 @@ impl Real for Avx4 {
         let [r0, r1, r2, r3] = rows else {
             panic!("one row per lane: {} rows", rows.len());
         };
-        let avx = simd().avx;
         let mut c = 0;
         while c + 4 <= N {
-            let (a, b, e, d) = (cols[c].0, cols[c + 1].0, cols[c + 2].0, cols[c + 3].0);
-            let (ab_even, ab_odd) = (avx._mm256_unpacklo_pd(a, b), avx._mm256_unpackhi_pd(a, b));
-            let (ed_even, ed_odd) = (avx._mm256_unpacklo_pd(e, d), avx._mm256_unpackhi_pd(e, d));
-            let quads: [[f64; 4]; 4] = [
-                pulp::cast(avx._mm256_permute2f128_pd::<0x20>(ab_even, ed_even)),
-                pulp::cast(avx._mm256_permute2f128_pd::<0x20>(ab_odd, ed_odd)),
-                pulp::cast(avx._mm256_permute2f128_pd::<0x31>(ab_even, ed_even)),
-                pulp::cast(avx._mm256_permute2f128_pd::<0x31>(ab_odd, ed_odd)),
-            ];
+            let t = transpose4([cols[c].0, cols[c + 1].0, cols[c + 2].0, cols[c + 3].0]);
             for (row, q) in [&mut **r0, &mut **r1, &mut **r2, &mut **r3]
                 .into_iter()
-                .zip(&quads)
+                .zip(t)
             {
-                row[c..c + 4].copy_from_slice(q);
+                row[c..c + 4].copy_from_slice(&pulp::cast::<_, [f64; 4]>(q));
             }
             c += 4;
         }
@@ -368,15 +378,17 @@ impl Real for Avx4 {
     }
 }
 
-/// `Avx4` for this crate's tests, `None` on a CPU without AVX2.
+/// Whether this CPU has what [`Avx4`] needs (AVX2).
 #[cfg(test)]
 pub(crate) fn available() -> bool {
     V3::try_new().is_some()
 }
 
+/// The checks of a lane type against `f64`, written once for [`Avx4`] and
+/// `super::avx512::Avx8`.
 #[cfg(test)]
-mod tests {
-    use super::*;
+pub(super) mod checks {
+    use super::Real;
 
     /// Edge values: zeros of both signs, infinities, NaN, subnormals,
     /// integers and halves around the table bounds, large values.
@@ -399,21 +411,42 @@ mod tests {
         -3e9,
     ];
 
-    /// Every operation of `Avx4` against `f64`'s on `EDGES` × `EDGES`.
-    #[test]
-    fn every_operation_has_the_bits_of_f64() {
-        if !available() {
-            return;
-        }
-        let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
-        for chunk in 0..4 {
-            let a: [f64; 4] = std::array::from_fn(|i| EDGES[chunk * 4 + i]);
+    /// An operation's name, its `f64` form and its lanes' form.
+    type Op<T> = (&'static str, fn(f64, f64) -> f64, fn(T, T) -> T);
+
+    /// The bits of each lane.
+    fn bits<T: Real>(v: T) -> Vec<u64> {
+        (0..T::LANES).map(|i| v.lane(i).to_bits()).collect()
+    }
+
+    /// Whether two results agree: the same bits, or both NaN.
+    fn same(a: f64, b: f64) -> bool {
+        a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+    }
+
+    /// Whether `m` holds in lane `i`.
+    fn holds<T: Real>(m: T::Mask, i: usize) -> bool {
+        T::select(m, T::splat(1.0), T::splat(0.0)).lane(i).to_bits() == 1f64.to_bits()
+    }
+
+    /// Every operation of `T` against `f64`'s on `EDGES` × `EDGES`: lane
+    /// `i` of the first operand takes every edge value in turn, the second
+    /// operand's lanes a mix of it and other edges.
+    pub(crate) fn every_operation_has_the_bits_of_f64<T: Real>() {
+        let n = T::LANES;
+        for chunk in 0..16 / n {
+            let a: Vec<f64> = (0..n).map(|i| EDGES[chunk * n + i]).collect();
             for &b0 in &EDGES {
-                let b = [b0, -b0, EDGES[(chunk + 3) % 16], b0 * 0.5];
-                let (va, vb) = (Avx4::of(a), Avx4::of(b));
-                type Two = fn(f64, f64) -> f64;
-                type TwoLanes = fn(Avx4, Avx4) -> Avx4;
-                let ops: [(&str, Two, TwoLanes); 9] = [
+                let b: Vec<f64> = (0..n)
+                    .map(|i| match i % 4 {
+                        0 => b0,
+                        1 => -b0,
+                        2 => EDGES[(chunk + 3 + i) % 16],
+                        _ => b0 * 0.5,
+                    })
+                    .collect();
+                let (va, vb) = (T::from_fn(|i| a[i]), T::from_fn(|i| b[i]));
+                let ops: [Op<T>; 9] = [
                     ("add", |x, y| x + y, |x, y| x + y),
                     ("sub", |x, y| x - y, |x, y| x - y),
                     ("mul", |x, y| x * y, |x, y| x * y),
@@ -441,18 +474,19 @@ mod tests {
                     ),
                 ];
                 for (name, one, many) in ops {
-                    let got = many(va, vb).array();
-                    for i in 0..4 {
+                    let got = many(va, vb);
+                    for i in 0..n {
+                        let want = one(a[i], b[i]);
                         assert!(
-                            same(got[i], one(a[i], b[i])),
-                            "{name}({}, {}): {}",
+                            same(got.lane(i), want),
+                            "{name}({}, {}): {} against {want}",
                             a[i],
                             b[i],
-                            got[i]
+                            got.lane(i)
                         );
                     }
                 }
-                for i in 0..4 {
+                for i in 0..n {
                     let masks = [
                         (va.le(vb), a[i] <= b[i]),
                         (va.ge(vb), a[i] >= b[i]),
@@ -463,66 +497,49 @@ mod tests {
                         ),
                     ];
                     for (k, (m, want)) in masks.into_iter().enumerate() {
-                        let holds = Avx4::select(m, Avx4::splat(1.0), Avx4::splat(0.0)).lane(i);
-                        assert_eq!(
-                            holds.to_bits() == 1f64.to_bits(),
-                            want,
-                            "mask {k} at {} {}",
-                            a[i],
-                            b[i]
-                        );
+                        assert_eq!(holds::<T>(m, i), want, "mask {k} at {} {}", a[i], b[i]);
                     }
                 }
             }
             for (lo, hi) in [(-3, 3), (0, 10), (1, 1), (-12, -2)] {
-                let got = Avx4::of(a).trunc_clamp(lo, hi).array();
-                for i in 0..4 {
-                    assert_eq!(
-                        got[i].to_bits(),
-                        a[i].trunc_clamp(lo, hi).to_bits(),
-                        "{}",
-                        a[i]
-                    );
-                }
-                let k = (Avx4::of(a).trunc_clamp(lo, hi) + 12.0).to_index();
-                for i in 0..4 {
-                    assert_eq!(k[i], (a[i].trunc_clamp(lo, hi) + 12.0).to_index());
+                let got = T::from_fn(|i| a[i]).trunc_clamp(lo, hi);
+                let k = (got + 12.0).to_index();
+                let k = T::gather(&(0..23).map(f64::from).collect::<Vec<_>>(), k);
+                for (i, &ai) in a.iter().enumerate() {
+                    let want = ai.trunc_clamp(lo, hi);
+                    assert_eq!(got.lane(i).to_bits(), want.to_bits(), "{ai}");
+                    let want_k = (want + 12.0).to_index() as f64;
+                    assert_eq!(k.lane(i).to_bits(), want_k.to_bits(), "{ai}");
                 }
             }
         }
     }
 
-    #[test]
-    fn columns_are_the_rows_transposed() {
-        if !available() {
-            return;
-        }
-        let rows: Vec<Vec<f64>> = (0..4)
-            .map(|i| (0..19).map(|k| f64::from(100 * i + k) + 0.25).collect())
+    /// `columns` and `write_rows` against `from_fn` and `lane`, for widths
+    /// below, at and past multiples of four.
+    pub(crate) fn columns_are_the_rows_transposed<T: Real>() {
+        let rows: Vec<Vec<f64>> = (0..T::LANES)
+            .map(|i| (0..19).map(|k| (100 * i + k) as f64 + 0.25).collect())
             .collect();
         let rows: Vec<&[f64]> = rows.iter().map(Vec::as_slice).collect();
-        fn check<const N: usize>(rows: &[&[f64]]) {
-            let got: [Avx4; N] = Avx4::columns(rows);
+        fn check<T: Real, const N: usize>(rows: &[&[f64]]) {
+            let got: [T; N] = T::columns(rows);
             for (k, g) in got.iter().enumerate() {
-                let want: [f64; 4] = std::array::from_fn(|i| rows[i][k]);
-                assert_eq!(
-                    g.array().map(f64::to_bits),
-                    want.map(f64::to_bits),
-                    "N {N}, k {k}"
-                );
+                let want = T::from_fn(|i| rows[i][k]);
+                assert_eq!(bits(*g), bits(want), "N {N}, k {k}");
             }
         }
-        check::<0>(&rows);
-        check::<3>(&rows);
-        check::<4>(&rows);
-        check::<13>(&rows);
-        check::<19>(&rows);
+        check::<T, 0>(&rows);
+        check::<T, 3>(&rows);
+        check::<T, 4>(&rows);
+        check::<T, 13>(&rows);
+        check::<T, 19>(&rows);
         // Back: the rows again, the elements past `N` untouched.
-        fn back<const N: usize>(rows: &[&[f64]]) {
-            let cols: [Avx4; N] = Avx4::columns(rows);
-            let mut out = [[-1.0; 19]; 4];
+        fn back<T: Real, const N: usize>(rows: &[&[f64]]) {
+            let cols: [T; N] = T::columns(rows);
+            let mut out = vec![[-1.0; 19]; T::LANES];
             let mut refs: Vec<&mut [f64]> = out.iter_mut().map(|r| &mut r[..]).collect();
-            Avx4::write_rows(&cols, &mut refs);
+            T::write_rows(&cols, &mut refs);
             for (i, r) in out.iter().enumerate() {
                 for (k, v) in r.iter().enumerate() {
                     let want = if k < N { rows[i][k] } else { -1.0 };
@@ -530,32 +547,57 @@ mod tests {
                 }
             }
         }
-        back::<3>(&rows);
-        back::<10>(&rows);
-        back::<13>(&rows);
-        back::<19>(&rows);
+        back::<T, 3>(&rows);
+        back::<T, 10>(&rows);
+        back::<T, 13>(&rows);
+        back::<T, 19>(&rows);
+    }
+
+    /// Mask reductions, and the table reads lane by lane.
+    pub(crate) fn masks_reduce_and_tables_are_read_lane_by_lane<T: Real>() {
+        let m = T::mask_from_fn(|i| i != 2);
+        assert!(T::any(m) && !T::all(m));
+        assert!(T::all(!m | m) && !T::any(m & !m));
+        for i in 0..T::LANES {
+            assert_eq!(holds::<T>(m, i), i != 2, "lane {i}");
+        }
+        let index = |f: fn(usize) -> usize| T::from_fn(|i| f(i) as f64).to_index();
+        let t = [[1.0, 2.0], [3.0, 4.0]];
+        let got = T::gather2(&t, index(|i| (i + 1) % 2), index(|i| (i / 2) % 2));
+        let want = T::from_fn(|i| t[(i + 1) % 2][(i / 2) % 2]);
+        assert_eq!(bits(got), bits(want));
+        let got = T::gather(&[5.0, 6.0], index(|i| usize::from(i != 2)));
+        assert_eq!(
+            bits(got),
+            bits(T::from_fn(|i| if i == 2 { 5.0 } else { 6.0 }))
+        );
+        let sq = T::from_fn(|i| i as f64).powf(2.0);
+        assert_eq!(bits(sq), bits(T::from_fn(|i| (i * i) as f64)));
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_operation_has_the_bits_of_f64() {
+        if available() {
+            checks::every_operation_has_the_bits_of_f64::<Avx4>();
+        }
+    }
+
+    #[test]
+    fn columns_are_the_rows_transposed() {
+        if available() {
+            checks::columns_are_the_rows_transposed::<Avx4>();
+        }
     }
 
     #[test]
     fn masks_reduce_and_tables_are_read_lane_by_lane() {
-        if !available() {
-            return;
+        if available() {
+            checks::masks_reduce_and_tables_are_read_lane_by_lane::<Avx4>();
         }
-        let m = Avx4::mask_from_fn(|i| i != 2);
-        assert!(Avx4::any(m) && !Avx4::all(m));
-        assert!(Avx4::all(!m | m) && !Avx4::any(m & !m));
-        let t = [[1.0, 2.0], [3.0, 4.0]];
-        let bits = |v: Avx4| v.array().map(f64::to_bits);
-        let want = |v: [f64; 4]| v.map(f64::to_bits);
-        let got = Avx4::gather2(&t, [1, 0, 1, 0], [0, 1, 1, 0]);
-        assert_eq!(bits(got), want([3.0, 2.0, 4.0, 1.0]));
-        assert_eq!(
-            bits(Avx4::gather(&[5.0, 6.0], [1, 1, 0, 1])),
-            want([6.0, 6.0, 5.0, 6.0])
-        );
-        assert_eq!(
-            bits(Avx4::from_fn(|i| i as f64).powf(2.0)),
-            want([0.0, 1.0, 4.0, 9.0])
-        );
     }
 }

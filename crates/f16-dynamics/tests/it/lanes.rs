@@ -3,7 +3,9 @@
 //! and far outside the data's envelope, and on every instruction set this
 //! CPU has.
 
-use f16_dynamics::real::{Lanes, Real, WithFourLanes, with_four_lanes};
+use f16_dynamics::real::{
+    Lanes, Real, WithLanes, widest_lanes, with_four_lanes, with_widest_lanes,
+};
 use f16_dynamics::{AeroModel, Derivatives, F16, F16Settings, NUM_CONTROLS, NUM_STATES, StateTrig};
 use proptest::prelude::*;
 use pulp::{Simd, WithSimd};
@@ -64,54 +66,71 @@ impl<const N: usize> WithSimd for Eval<'_, N> {
     }
 }
 
-/// The batch evaluation in the four lanes of [`with_four_lanes`] (the
-/// simulator's batches: AVX instructions where the CPU has AVX2), each
-/// lane's result as a one-run result.
-struct FourEval<'a> {
+/// The batch evaluation in the lanes of [`with_four_lanes`] or
+/// [`with_widest_lanes`] (the simulator's batches: AVX or AVX-512
+/// instructions where the CPU has them), each lane's result as a one-run
+/// result.
+struct BatchEval<'a> {
     model: F16,
     xs: &'a [[f64; NUM_STATES]],
     us: &'a [[f64; NUM_CONTROLS]],
 }
 
-impl WithFourLanes for FourEval<'_> {
-    type Output = [Derivatives; 4];
+impl WithLanes for BatchEval<'_> {
+    type Output = Vec<Derivatives>;
 
     #[inline(always)]
-    fn with<T: Real>(self) -> Self::Output {
+    fn with<T: Real, const W: usize>(self) -> Self::Output {
         let x: [T; NUM_STATES] = std::array::from_fn(|k| T::from_fn(|i| self.xs[i][k]));
         let u: [T; NUM_CONTROLS] = std::array::from_fn(|k| T::from_fn(|i| self.us[i][k]));
         let d = self.model.derivatives_lanes(&x, &u, &StateTrig::new(&x));
-        std::array::from_fn(|i| Derivatives {
-            xdot: d.xdot.map(|x| x.lane(i)),
-            nz_g: d.nz_g.lane(i),
-            ny_g: d.ny_g.lane(i),
-            az_ftps2: d.az_ftps2.lane(i),
-            ay_ftps2: d.ay_ftps2.lane(i),
-        })
+        (0..W)
+            .map(|i| Derivatives {
+                xdot: d.xdot.map(|x| x.lane(i)),
+                nz_g: d.nz_g.lane(i),
+                ny_g: d.ny_g.lane(i),
+                az_ftps2: d.az_ftps2.lane(i),
+                ay_ftps2: d.ay_ftps2.lane(i),
+            })
+            .collect()
     }
 }
 
-/// Asserts [`FourEval`]'s lane `i` is run `i` alone.
-fn check_four(
+/// Asserts lane `i` of the simulator's batch types is run `i` alone: the
+/// four lanes of [`with_four_lanes`] over the first four runs, and the
+/// lanes of [`with_widest_lanes`] (eight with AVX-512) over the first
+/// [`widest_lanes`] runs, where there are as many.
+fn check_batch_types(
     model: &F16,
     xs: &[[f64; NUM_STATES]],
     us: &[[f64; NUM_CONTROLS]],
     what: &str,
 ) -> Result<(), TestCaseError> {
-    let four = with_four_lanes(FourEval {
+    let four = with_four_lanes(BatchEval {
         model: *model,
         xs,
         us,
     });
-    for (i, got) in four.iter().enumerate() {
-        let one = model.derivatives(&xs[i], &us[i]);
-        prop_assert_eq!(
-            bits(got),
-            bits(&one),
-            "{}: lane {} of the batch type",
-            what,
-            i
-        );
+    let widest = (xs.len() >= widest_lanes()).then(|| {
+        with_widest_lanes(BatchEval {
+            model: *model,
+            xs,
+            us,
+        })
+    });
+    prop_assert_eq!(four.len(), 4);
+    for (name, got) in [("four", Some(four)), ("widest", widest)] {
+        for (i, got) in got.iter().flatten().enumerate() {
+            let one = model.derivatives(&xs[i], &us[i]);
+            prop_assert_eq!(
+                bits(got),
+                bits(&one),
+                "{}: lane {} of the {} batch type",
+                what,
+                i,
+                name
+            );
+        }
     }
     Ok(())
 }
@@ -197,7 +216,7 @@ proptest! {
             check(&model, &many, &xs, &us, model.aero().name())?;
             let four = arch.dispatch(Eval::<4> { model, xs: &xs[4..], us: &us[4..] });
             check(&model, &four, &xs[4..], &us[4..], model.aero().name())?;
-            check_four(&model, &xs[..4], &us[..4], model.aero().name())?;
+            check_batch_types(&model, &xs, &us, model.aero().name())?;
         }
     }
 }
@@ -235,8 +254,8 @@ fn branches_and_non_finite_lanes_stay_in_their_lane() {
             us: &us,
         });
         check(&model, &many, &xs, &us, "edge cases").unwrap();
-        check_four(&model, &xs[..4], &us[..4], "edge cases").unwrap();
-        check_four(&model, &xs[4..], &us[4..], "edge cases").unwrap();
+        check_batch_types(&model, &xs, &us, "edge cases").unwrap();
+        check_batch_types(&model, &xs[4..], &us[4..], "edge cases").unwrap();
     }
 }
 

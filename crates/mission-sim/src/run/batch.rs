@@ -15,7 +15,7 @@
 //! Nothing of a run depends on its lane or its mates: the evaluations are
 //! bit for bit those of the run alone, and everything else is the run's own.
 
-use f16_dynamics::real::{Real, WithFourLanes, with_four_lanes};
+use f16_dynamics::real::{Real, WithLanes, with_widest_lanes};
 
 use super::closed_loop::{Rhs, eval_lanes};
 use super::saturation::NO_LAW;
@@ -50,37 +50,36 @@ struct Lane<'a, G> {
     computing: Computing,
 }
 
-/// Flies the feed's runs `W` at a time until it has none, with the lanes'
-/// arithmetic compiled for the widest instruction set of this CPU (chosen
-/// once, here: [`with_four_lanes`]). The runs' buffers come from `spare`
-/// and go back to it. The runs fly the continuous station (a sampled
-/// station's frame channels are not handed on from run to run).
-pub(crate) fn fly_batch<'a, G: Guidance + 'a, F: Feed<'a, G>, const W: usize>(
+/// Flies the feed's runs side by side until it has none, as many at a time
+/// as the widest lanes of this CPU hold, with the lanes' arithmetic
+/// compiled for its instructions (chosen once, here:
+/// [`with_widest_lanes`]; eight runs with AVX-512, else four). The runs'
+/// buffers come from `spare` and go back to it. The runs fly the
+/// continuous station (a sampled station's frame channels are not handed
+/// on from run to run).
+pub(crate) fn fly_batch<'a, G: Guidance + 'a, F: Feed<'a, G>>(
     feed: &mut F,
     spare: &mut Vec<RunBuffers>,
 ) {
-    const { assert!(W == 4, "a batch has the four lanes of `with_four_lanes`") };
-    with_four_lanes(Batch::<'_, 'a, G, F, W> {
+    with_widest_lanes(Batch::<'_, 'a, G, F> {
         feed,
         spare,
         _runs: std::marker::PhantomData,
     });
 }
 
-/// [`fly_batch`] as an operation for [`with_four_lanes`].
-struct Batch<'f, 'a, G, F, const W: usize> {
+/// [`fly_batch`] as an operation for [`with_widest_lanes`].
+struct Batch<'f, 'a, G, F> {
     feed: &'f mut F,
     spare: &'f mut Vec<RunBuffers>,
     _runs: std::marker::PhantomData<fn() -> Run<'a, G>>,
 }
 
-impl<'a, G: Guidance + 'a, F: Feed<'a, G>, const W: usize> WithFourLanes
-    for Batch<'_, 'a, G, F, W>
-{
+impl<'a, G: Guidance + 'a, F: Feed<'a, G>> WithLanes for Batch<'_, 'a, G, F> {
     type Output = ();
 
     #[inline(always)]
-    fn with<T: Real>(self) -> Self::Output {
+    fn with<T: Real, const W: usize>(self) -> Self::Output {
         let Self { feed, spare, .. } = self;
         let mut lanes: [Option<Lane<'a, G>>; W] = std::array::from_fn(|_| None);
         let mut jobs = 0;

@@ -10,8 +10,8 @@ use f16_control::References;
 use f16_dynamics::StateVector;
 use mission_sim::integrate::Method;
 use mission_sim::{
-    Autonomy, BATCH_LANES, BatchRun, Guidance, LostLinkPolicy, Mission, ModalAutopilot, Recording,
-    RowContents, RunSummary, SimSettings, Simulator, Trajectory, WaypointGuidance,
+    Autonomy, BatchRun, Guidance, LostLinkPolicy, Mission, ModalAutopilot, Recording, RowContents,
+    RunSummary, SimSettings, Simulator, Trajectory, WaypointGuidance, batch_lanes,
 };
 
 /// A run's result in a form compared bit for bit (`{:?}` of an `f64`
@@ -27,7 +27,7 @@ const RATE_HZ: f64 = 4.0;
 fn samples() -> Vec<(u64, f64, f64)> {
     let p_a = [1.0, 0.97, 0.9, 0.75, 0.5];
     let eps_s = [0.0, 0.02, 0.1, 0.35, 0.8];
-    (0..2 * BATCH_LANES as u64 + 3)
+    (0..2 * batch_lanes() as u64 + 3)
         .map(|i| {
             let k = usize::try_from(i).unwrap();
             (i, p_a[k % p_a.len()], eps_s[(k / 2) % eps_s.len()])
@@ -244,7 +244,7 @@ fn a_batch_told_to_stop_starts_no_further_run() {
     let mission = Mission::paper_s1();
     let mut sim = Simulator::new(&mission, mission.default_settings()).unwrap();
     let trace = LinkTrace::from_switches(true, vec![], 200.0).unwrap();
-    let runs: Vec<BatchRun<'_>> = (0..3 * BATCH_LANES as u64)
+    let runs: Vec<BatchRun<'_>> = (0..3 * batch_lanes() as u64)
         .map(|i| BatchRun {
             trace: &trace,
             eps_up_s: 0.01 * f64::from(u32::try_from(i).unwrap()),
@@ -260,8 +260,11 @@ fn a_batch_told_to_stop_starts_no_further_run() {
     })
     .unwrap();
     // The runs in the lanes when the first ended finish; no other starts.
-    assert!(!ended.is_empty() && ended.len() <= BATCH_LANES, "{ended:?}");
-    assert!(ended.iter().all(|&i| i < BATCH_LANES), "{ended:?}");
+    assert!(
+        !ended.is_empty() && ended.len() <= batch_lanes(),
+        "{ended:?}"
+    );
+    assert!(ended.iter().all(|&i| i < batch_lanes()), "{ended:?}");
 }
 
 /// States-only rows (`RowContents::StatesOnly`, a sweep's minimum altitude)
