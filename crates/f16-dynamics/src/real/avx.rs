@@ -50,6 +50,12 @@ pub(super) fn quad(row: &[f64], c: usize) -> [f64; 4] {
         .unwrap_or_else(|_| unreachable!("four elements"))
 }
 
+/// `q` into elements `c..c + 4` of `row`.
+#[inline(always)]
+pub(super) fn store4(row: &mut [f64], c: usize, q: __m256d) {
+    row[c..c + 4].copy_from_slice(&pulp::cast::<_, [f64; 4]>(q));
+}
+
 /// The 4 x 4 transpose of `rows` in registers: element `k` of the result
 /// holds element `k` of each row, row `i` in lane `i` (`vunpcklpd` and
 /// `vunpckhpd`, then `vperm2f128`). Its own inverse.
@@ -240,13 +246,12 @@ impl Real for Avx4 {
         };
         let mut c = 0;
         while c + 4 <= N {
-            let t = transpose4([cols[c].0, cols[c + 1].0, cols[c + 2].0, cols[c + 3].0]);
-            for (row, q) in [&mut **r0, &mut **r1, &mut **r2, &mut **r3]
-                .into_iter()
-                .zip(t)
-            {
-                row[c..c + 4].copy_from_slice(&pulp::cast::<_, [f64; 4]>(q));
-            }
+            let [q0, q1, q2, q3] =
+                transpose4([cols[c].0, cols[c + 1].0, cols[c + 2].0, cols[c + 3].0]);
+            store4(r0, c, q0);
+            store4(r1, c, q1);
+            store4(r2, c, q2);
+            store4(r3, c, q3);
             c += 4;
         }
         for (k, col) in cols.iter().enumerate().skip(c) {

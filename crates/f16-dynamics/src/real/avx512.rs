@@ -27,7 +27,7 @@ use std::arch::x86_64::{
 };
 
 use super::Real;
-use super::avx::{quad, transpose4};
+use super::avx::{quad, store4, transpose4};
 
 /// The AVX-512 token of a CPU known to have AVX-512 (see the module docs).
 #[inline(always)]
@@ -228,19 +228,18 @@ impl Real for Avx8 {
         while c + 4 <= N {
             let (a, b) = (cols[c].halves(), cols[c + 1].halves());
             let (e, d) = (cols[c + 2].halves(), cols[c + 3].halves());
-            let lo = transpose4([a[0], b[0], e[0], d[0]]);
-            let hi = transpose4([a[1], b[1], e[1], d[1]]);
-            let (lo_rows, hi_rows) = (
-                [&mut **r0, &mut **r1, &mut **r2, &mut **r3],
-                [&mut **r4, &mut **r5, &mut **r6, &mut **r7],
-            );
-            for (row, q) in lo_rows
-                .into_iter()
-                .zip(lo)
-                .chain(hi_rows.into_iter().zip(hi))
-            {
-                row[c..c + 4].copy_from_slice(&pulp::cast::<_, [f64; 4]>(q));
-            }
+            let [q0, q1, q2, q3] = transpose4([a[0], b[0], e[0], d[0]]);
+            let [q4, q5, q6, q7] = transpose4([a[1], b[1], e[1], d[1]]);
+            // Eight plain stores (an iterator chain over the rows here cost
+            // 6% of a sweep's time: perf, issue 25 step 9).
+            store4(r0, c, q0);
+            store4(r1, c, q1);
+            store4(r2, c, q2);
+            store4(r3, c, q3);
+            store4(r4, c, q4);
+            store4(r5, c, q5);
+            store4(r6, c, q6);
+            store4(r7, c, q7);
             c += 4;
         }
         for (k, col) in cols.iter().enumerate().skip(c) {

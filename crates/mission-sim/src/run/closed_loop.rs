@@ -199,18 +199,16 @@ pub(crate) fn eval_lanes<G: Guidance, T: Real, const W: usize>(
     };
     let answers = answer_lanes(&plant.guidance, &plans, (&xl, &rows), &trig);
     let trigs: [StateTrig; W] = trig.lanes();
-    let mut controls: [Option<Control>; W] = [None; W];
+    // Every lane's control side, stored in place (`Rhs::control_into`; an
+    // empty lane's is all zeros, its derivative scratch).
+    let mut controls: [Control; W] = [Control::default(); W];
     for (i, (r, plan)) in rhs.iter().zip(&plans).enumerate() {
         if let (Some(r), Some(plan)) = (r, plan) {
             let x = aircraft(&y[i]);
-            controls[i] = Some(r.control_from(plan, &y[i], &x, &trigs[i], &answers[i]));
+            r.control_into(plan, (&y[i], &x, &trigs[i]), &answers[i], &mut controls[i]);
         }
     }
-    let Some(first) = controls.iter().flatten().next() else {
-        unreachable!("a run's lane without a control side");
-    };
-    let u: [&ControlVector; W] = std::array::from_fn(|i| &controls[i].as_ref().unwrap_or(first).u);
-    let u_rows: [&[f64]; W] = u.map(|u| &u[..]);
+    let u_rows: [&[f64]; W] = std::array::from_fn(|i| &controls[i].u[..]);
     let ul: [T; NUM_CONTROLS] = T::columns(&u_rows);
     let d = plant.model.derivatives_lanes(&xl, &ul, &trig);
     let (ps, ny_r) = plant.llc.measured_ps_nyr(&xl, &d);
@@ -218,7 +216,7 @@ pub(crate) fn eval_lanes<G: Guidance, T: Real, const W: usize>(
     // lane's `dy` is scratch).
     T::write_rows(&d.xdot, &mut dy.each_mut().map(|r| &mut r[..]));
     for (i, (r, c)) in rhs.iter().zip(&controls).enumerate() {
-        if let (Some(r), Some(c)) = (r, c) {
+        if let Some(r) = r {
             let measured = (ps.lane(i), ny_r.lane(i));
             v[i] = r
                 .finish_eval(&y[i], c, d.nz_g.lane(i), measured, &mut dy[i])

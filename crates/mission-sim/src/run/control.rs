@@ -28,7 +28,7 @@ use super::state::{N_INTEGRATORS, fallback_integrators, integrators};
 use crate::{Autonomy, Guidance, SimState};
 
 /// The control side of the right-hand side (see [`Rhs::control`]).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Control {
     /// The applied command.
     pub(crate) u: ControlVector,
@@ -318,39 +318,51 @@ impl<G: Guidance> Rhs<'_, G> {
         trig: &StateTrig,
         answers: &Answers,
     ) -> Control {
+        let mut out = Control::default();
+        self.control_into(plan, (y, x, trig), answers, &mut out);
+        out
+    }
+
+    /// [`Self::control_from`] into `out`, each branch storing its fields
+    /// there: a `Control` returned from the branches is built aside and
+    /// copied, and in a batch that copy stalled on store forwarding (4% of
+    /// a sweep's time: perf, issue 25 step 9). `(y, x, trig)`: the state,
+    /// its aircraft part and their sines and cosines.
+    #[inline(always)]
+    pub(crate) fn control_into(
+        &self,
+        plan: &Plan,
+        (y, x, trig): (&SimState, &StateVector, &StateTrig),
+        answers: &Answers,
+        out: &mut Control,
+    ) {
         let i = integrators(y);
-        let autopilot = |refs: References| {
-            let (u, v) = self.law(x, &i, &refs);
-            Control {
-                u,
-                refs,
-                int_refs: refs,
-                fallback: None,
-                v,
-            }
-        };
         match plan {
-            Plan::Onboard { .. } => autopilot(answers.now),
-            Plan::AutopilotHold => autopilot(self.ctx.hold.autopilot_refs(self.plant, x, trig)),
+            Plan::Onboard { .. } => *out = self.autopilot_control(x, &i, answers.now),
+            Plan::AutopilotHold => {
+                let refs = self.ctx.hold.autopilot_refs(self.plant, x, trig);
+                *out = self.autopilot_control(x, &i, refs);
+            }
             Plan::Station {
                 station,
                 int_target,
             } => {
                 let (u, refs, v) = self.station_from(station, y, x, answers);
-                if self.plant.settings.autonomy == Autonomy::RemoteAutopilot {
-                    return autopilot(refs);
-                }
-                Control {
-                    u,
-                    refs,
-                    int_refs: if int_target.is_some() {
-                        answers.now
-                    } else {
-                        refs
-                    },
-                    fallback: None,
-                    v,
-                }
+                *out = if self.plant.settings.autonomy == Autonomy::RemoteAutopilot {
+                    self.autopilot_control(x, &i, refs)
+                } else {
+                    Control {
+                        u,
+                        refs,
+                        int_refs: if int_target.is_some() {
+                            answers.now
+                        } else {
+                            refs
+                        },
+                        fallback: None,
+                        v,
+                    }
+                };
             }
             Plan::PilotHold { int_target } => {
                 let now = if int_target.is_some() {
@@ -358,8 +370,29 @@ impl<G: Guidance> Rhs<'_, G> {
                 } else {
                     References::default()
                 };
-                self.lost_link_control(y, x, trig, now)
+                *out = self.lost_link_control(y, x, trig, now);
             }
+        }
+    }
+
+    /// The on-board autopilot's control side: the inner loop's law on
+    /// `refs`, which its integrators track too. A method, not a closure: a
+    /// closure called at three places is left out of line, outside the
+    /// batch's instructions, and its result is then copied back.
+    #[inline(always)]
+    fn autopilot_control(
+        &self,
+        x: &StateVector,
+        i: &[f64; N_INTEGRATORS],
+        refs: References,
+    ) -> Control {
+        let (u, v) = self.law(x, i, &refs);
+        Control {
+            u,
+            refs,
+            int_refs: refs,
+            fallback: None,
+            v,
         }
     }
 
