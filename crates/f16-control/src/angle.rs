@@ -40,6 +40,13 @@ fn rem_euclid_tau<T: Real>(a: T) -> T {
     const TAU: f64 = 2.0 * PI;
     let zero = T::splat(0.0);
     let m = a.abs();
+    if T::all(m.lt(T::splat(TAU))) {
+        // Within one turn everywhere (the usual case): `a`, `+ 2 pi` where
+        // negative, the value of the selects below without the long
+        // division they would discard (a chain of six dependent selects,
+        // 9% of a sweep's time: perf, issue 25 step 9).
+        return T::select(a.lt(zero), a + TAU, a);
+    }
     let mut r = m;
     let mut s = EXACT_TURNS / 2.0 * TAU;
     while s >= TAU {

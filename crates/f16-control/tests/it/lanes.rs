@@ -224,18 +224,52 @@ fn angles() -> impl Strategy<Value = f64> {
     ]
 }
 
+/// Asserts [`f16_control::autopilot::wrap_to_pi_of`] of `a`, alone and side
+/// by side, has `fmod`'s bits.
+fn check_wrap(a: [f64; 4]) -> Result<(), TestCaseError> {
+    use f16_control::autopilot::wrap_to_pi_of;
+    let many = wrap_to_pi_of(Lanes(a));
+    for (i, &ai) in a.iter().enumerate() {
+        let want = key(wrap_by_fmod(ai));
+        prop_assert_eq!(key(wrap_to_pi_of(ai)), want, "{} alone", ai);
+        prop_assert_eq!(key(many.lane(i)), want, "{} in lane {}", ai, i);
+    }
+    Ok(())
+}
+
+/// Angles within a turn, and at and next to `±2 pi` and `±pi`: where every
+/// lane is within one turn the wrap takes a short path.
+fn small_angles() -> impl Strategy<Value = f64> {
+    let (tau, pi) = (2.0 * std::f64::consts::PI, std::f64::consts::PI);
+    prop_oneof![
+        -7.0f64..7.0,
+        (
+            prop::sample::select(vec![tau, -tau, pi, -pi, 0.0, -0.0]),
+            -3i64..=3
+        )
+            .prop_map(|(a, ulps)| f64::from_bits(a.to_bits().wrapping_add_signed(ulps))),
+    ]
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(2000))]
 
     /// One angle alone and four side by side: `fmod`'s bits.
     #[test]
     fn the_heading_wrap_has_fmods_bits(a in proptest::array::uniform4(angles())) {
-        use f16_control::autopilot::wrap_to_pi_of;
-        let many = wrap_to_pi_of(Lanes(a));
-        for (i, &ai) in a.iter().enumerate() {
-            let want = key(wrap_by_fmod(ai));
-            prop_assert_eq!(key(wrap_to_pi_of(ai)), want, "{} alone", ai);
-            prop_assert_eq!(key(many.lane(i)), want, "{} in lane {}", ai, i);
-        }
+        check_wrap(a)?;
+    }
+
+    /// The same within one turn (the short path), and with one lane beyond.
+    #[test]
+    fn the_heading_wrap_within_a_turn_has_fmods_bits(
+        a in proptest::array::uniform4(small_angles()),
+        far in angles(),
+        lane in 0usize..4,
+    ) {
+        check_wrap(a)?;
+        let mut mixed = a;
+        mixed[lane] = far;
+        check_wrap(mixed)?;
     }
 }
