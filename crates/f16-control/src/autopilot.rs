@@ -304,7 +304,7 @@ impl WaypointAutopilot {
     }
 
     /// The waypoint this autopilot flies to now, or that its task is done.
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn target(&self) -> WaypointTarget {
         // `waypoints` is never empty (see `new`).
@@ -532,8 +532,14 @@ impl Autopilot for WaypointAutopilot {
             return lane_by_lane(modes, x, trig);
         }
         // A lane not needed flies the first lane's target.
-        let targets: [WaypointTarget; W] =
-            std::array::from_fn(|i| modes[i].unwrap_or(first).target());
+        // A plain loop: `array::from_fn`'s closure was left out of line
+        // (1.6% of a sweep's samples: perf, issue 25 step 9).
+        let mut targets = [first.target(); W];
+        for (t, m) in targets.iter_mut().zip(modes) {
+            if let Some(m) = m {
+                *t = m.target();
+            }
+        }
         let target = WaypointTarget::from_runs(|i| targets[i]);
         first.settings.references(&target, x, trig)
     }

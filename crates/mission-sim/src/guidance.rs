@@ -108,7 +108,10 @@ impl<A: Autopilot> Guidance for ModalAutopilot<A> {
         trig: &StateTrig<T>,
     ) -> References<T> {
         let last = self.modes.len() - 1;
-        let modes = targets.map(|t| t.map(|t| &self.modes[t.min(last)]));
+        let mut modes = [None; W];
+        for (m, t) in modes.iter_mut().zip(targets) {
+            *m = t.map(|t| &self.modes[t.min(last)]);
+        }
         A::references_lanes(&modes, x, trig)
     }
 }
