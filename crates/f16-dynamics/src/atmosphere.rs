@@ -29,19 +29,39 @@ pub struct AirData<T = f64> {
 /// level; see [`crate::Envelope`] for the region where the data is valid.
 #[inline(always)]
 pub fn air_data<T: Real>(vt_ftps: T, alt_ft: T) -> AirData<T> {
-    let tfac = T::splat(1.0) - alt_ft * 0.703e-5;
+    let tfac = temperature_factor(alt_ft);
+    let rho = crate::math::powf_of(tfac, 4.14) * RHO0_SLUGFT3;
+    AirData {
+        mach: mach_of(vt_ftps, alt_ft, tfac),
+        qbar_psf: rho * 0.5 * vt_ftps * vt_ftps,
+    }
+}
+
+/// The Mach number alone at true airspeed `vt_ftps` and altitude `alt_ft`,
+/// with the bits of [`air_data`]'s, without the density (its `powf` is a
+/// table look-up the compiler keeps even where the density is unused).
+#[inline(always)]
+pub fn mach<T: Real>(vt_ftps: T, alt_ft: T) -> T {
+    mach_of(vt_ftps, alt_ft, temperature_factor(alt_ft))
+}
+
+/// `1 - 0.703e-5 alt_ft`: the troposphere's temperature ratio.
+#[inline(always)]
+fn temperature_factor<T: Real>(alt_ft: T) -> T {
+    T::splat(1.0) - alt_ft * 0.703e-5
+}
+
+/// The Mach number from the temperature ratio `tfac` of `alt_ft`.
+#[inline(always)]
+fn mach_of<T: Real>(vt_ftps: T, alt_ft: T, tfac: T) -> T {
     let temperature_r = choose!(
         T,
         alt_ft.ge(T::splat(TROPOPAUSE_FT)),
         T::splat(390.0),
         tfac * 519.0,
     );
-    let rho = crate::math::powf_of(tfac, 4.14) * RHO0_SLUGFT3;
     let sound_ftps = (temperature_r * (1.4 * 1716.3)).sqrt();
-    AirData {
-        mach: vt_ftps / sound_ftps,
-        qbar_psf: rho * 0.5 * vt_ftps * vt_ftps,
-    }
+    vt_ftps / sound_ftps
 }
 
 #[cfg(test)]
@@ -55,6 +75,16 @@ mod tests {
         // a0 = sqrt(1.4 * 1716.3 * 519) = 1116.4 ft/s
         assert_relative_eq!(ad.mach, 1116.0 / (1.4_f64 * 1716.3 * 519.0).sqrt());
         assert_relative_eq!(ad.qbar_psf, 0.5 * RHO0_SLUGFT3 * 1116.0 * 1116.0);
+    }
+
+    #[test]
+    fn mach_alone_has_the_bits_of_air_data() {
+        for alt_ft in [-2000.0, 0.0, 1000.0, 34_999.9, 35_000.0, 35_000.1, 45_000.0] {
+            for vt_ftps in [0.0, 100.0, 502.0, 1116.0, 2500.0, f64::NAN] {
+                let (a, b) = (mach(vt_ftps, alt_ft), air_data(vt_ftps, alt_ft).mach);
+                assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()));
+            }
+        }
     }
 
     #[test]

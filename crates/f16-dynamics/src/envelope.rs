@@ -1,6 +1,6 @@
 //! The region of states where the model's data is valid.
 
-use crate::atmosphere::air_data;
+use crate::atmosphere;
 use crate::error::{ParameterError, check_range};
 use crate::state::{StateVector, idx};
 
@@ -169,7 +169,7 @@ impl Envelope {
                 min_ftps: self.vt_min_ftps,
             });
         }
-        let mach = air_data(vt_ftps, alt_ft).mach;
+        let mach = atmosphere::mach(vt_ftps, alt_ft);
         if mach > self.mach_max {
             return Err(EnvelopeViolation::Mach {
                 mach,
