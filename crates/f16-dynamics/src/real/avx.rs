@@ -581,28 +581,37 @@ pub(super) mod checks {
     }
 }
 
+/// The tests of a lane type `$t`, run where `$available()` finds what it
+/// needs: [`checks`]' three checks, written once for `Avx4` and `Avx8`.
+#[cfg(test)]
+macro_rules! lane_type_tests {
+    ($t:ty, $available:path) => {
+        #[test]
+        fn every_operation_has_the_bits_of_f64() {
+            if $available() {
+                $crate::real::avx::checks::every_operation_has_the_bits_of_f64::<$t>();
+            }
+        }
+
+        #[test]
+        fn columns_are_the_rows_transposed() {
+            if $available() {
+                $crate::real::avx::checks::columns_are_the_rows_transposed::<$t>();
+            }
+        }
+
+        #[test]
+        fn masks_reduce_and_tables_are_read_lane_by_lane() {
+            if $available() {
+                $crate::real::avx::checks::masks_reduce_and_tables_are_read_lane_by_lane::<$t>();
+            }
+        }
+    };
+}
+#[cfg(test)]
+pub(super) use lane_type_tests;
+
 #[cfg(test)]
 mod tests {
-    use super::*;
-
-    #[test]
-    fn every_operation_has_the_bits_of_f64() {
-        if available() {
-            checks::every_operation_has_the_bits_of_f64::<Avx4>();
-        }
-    }
-
-    #[test]
-    fn columns_are_the_rows_transposed() {
-        if available() {
-            checks::columns_are_the_rows_transposed::<Avx4>();
-        }
-    }
-
-    #[test]
-    fn masks_reduce_and_tables_are_read_lane_by_lane() {
-        if available() {
-            checks::masks_reduce_and_tables_are_read_lane_by_lane::<Avx4>();
-        }
-    }
+    super::lane_type_tests!(super::Avx4, super::available);
 }

@@ -401,27 +401,5 @@ pub(crate) fn available() -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::super::avx::checks;
-    use super::*;
-
-    #[test]
-    fn every_operation_has_the_bits_of_f64() {
-        if available() {
-            checks::every_operation_has_the_bits_of_f64::<Avx8>();
-        }
-    }
-
-    #[test]
-    fn columns_are_the_rows_transposed() {
-        if available() {
-            checks::columns_are_the_rows_transposed::<Avx8>();
-        }
-    }
-
-    #[test]
-    fn masks_reduce_and_tables_are_read_lane_by_lane() {
-        if available() {
-            checks::masks_reduce_and_tables_are_read_lane_by_lane::<Avx8>();
-        }
-    }
+    super::super::avx::lane_type_tests!(super::Avx8, super::available);
 }
