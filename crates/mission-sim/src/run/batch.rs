@@ -28,7 +28,8 @@ use crate::{Guidance, SIM_STATES, SimState};
 /// already cost less than two alone: callgrind of `sweep-audit throughput
 /// --samples 100 --threads 1 --chunk-size 1024` (issue 25, after step 7),
 /// 1: 5,095,610,782 instructions, 2: 5,083,275,348, 3: 5,156,264,326
-/// (`docs/performance.md`).
+/// (`docs/performance.md`). Not measured for `Avx8`'s eight lanes (valgrind
+/// cannot run AVX-512 code; a sampling profile could compare 2 against 3).
 const MIN_FULL_LANES: usize = 2;
 
 /// Where a batch's runs come from and where they go.
