@@ -22,7 +22,7 @@ use f16_dynamics::real::Real;
 use f16_dynamics::{ControlVector, NUM_CONTROLS, NUM_STATES, StateTrig};
 
 use super::continuous_station::{Delays, PreHistory, Targets};
-use super::control::{Control, Plan, answer_lanes};
+use super::control::{Control, Plan, UNREAD_TRIG, answer_lanes};
 use super::history::History;
 use super::link::{LinkState, LostLinkHold};
 use super::plant::Plant;
@@ -198,7 +198,13 @@ pub(crate) fn eval_lanes<G: Guidance, T: Real, const W: usize>(
         panic!("a batch's evaluation with no run");
     };
     let answers = answer_lanes(&plant.guidance, &plans, (&xl, &rows), &trig);
-    let trigs: [StateTrig; W] = trig.lanes();
+    // Each run's own sines and cosines, only where a hold reads them (the
+    // other plans take the guidance law's answers).
+    let trigs: [StateTrig; W] = if plans.iter().flatten().any(Plan::holds_read_trig) {
+        trig.lanes()
+    } else {
+        [UNREAD_TRIG; W]
+    };
     // Every lane's control side, stored in place (`Rhs::control_into`; an
     // empty lane's is all zeros, its derivative scratch).
     let mut controls: [Control; W] = [Control::default(); W];

@@ -84,8 +84,9 @@ pub(crate) enum Plan {
 }
 
 /// The sines and cosines handed to a plan that reads none
-/// ([`Plan::reads_trig`]): NaN, so that a read would show in every result.
-const UNREAD_TRIG: StateTrig = StateTrig {
+/// ([`Plan::reads_trig`], [`Plan::holds_read_trig`]): NaN, so that a read
+/// would show in every result.
+pub(crate) const UNREAD_TRIG: StateTrig = StateTrig {
     sin_alpha: f64::NAN,
     cos_alpha: f64::NAN,
     sin_beta: f64::NAN,
@@ -109,6 +110,14 @@ impl Plan {
             Self::Station { .. } => self.asks().0.is_some(),
             Self::Onboard { .. } | Self::AutopilotHold | Self::PilotHold { .. } => true,
         }
+    }
+
+    /// Whether [`Rhs::control_into`] itself reads the run's sines and
+    /// cosines (the guidance law's answers aside): only the holds do, the
+    /// on-board autopilot's and the remote pilot's lost-link hold.
+    #[inline]
+    pub(crate) const fn holds_read_trig(&self) -> bool {
+        matches!(self, Self::AutopilotHold | Self::PilotHold { .. })
     }
 
     /// The guidance law's references the plan needs: towards which target
