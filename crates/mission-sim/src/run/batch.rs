@@ -18,6 +18,7 @@
 use f16_dynamics::real::{Real, WithLanes, with_widest_lanes};
 
 use super::closed_loop::{Rhs, eval_lanes};
+use super::control::PassPlans;
 use super::saturation::NO_LAW;
 use super::stepper::{Computing, Stepper, Trial};
 use super::{End, Finished, Progress, Run, RunBuffers, RunSetup};
@@ -149,6 +150,8 @@ fn take_pass<G: Guidance, T: Real, const W: usize>(lanes: &mut [Option<Lane<'_, 
     let mut y: [SimState; W] = [[0.0; SIM_STATES]; W];
     let mut dy: [SimState; W] = [[0.0; SIM_STATES]; W];
     let mut v = [NO_LAW; W];
+    // The plans of one stage, kept for the next at the same time.
+    let mut pass = PassPlans::new();
     loop {
         let mut first = None;
         let mut full = 0;
@@ -178,7 +181,7 @@ fn take_pass<G: Guidance, T: Real, const W: usize>(lanes: &mut [Option<Lane<'_, 
                 (t[i], y[i]) = (t[first], y[first]);
             }
         }
-        eval_lanes::<G, T, W>(&rhs, &t, &y, &mut dy, &mut v);
+        eval_lanes::<G, T, W>(&rhs, &t, &y, &mut dy, &mut v, &mut pass);
         for (i, slot) in lanes.iter_mut().enumerate() {
             if let Some(lane) = slot.as_mut() {
                 lane.computing.take(&dy[i], &v[i]);

@@ -22,7 +22,7 @@ use f16_dynamics::real::Real;
 use f16_dynamics::{ControlVector, NUM_CONTROLS, NUM_STATES, StateTrig};
 
 use super::continuous_station::{Delays, PreHistory, Targets};
-use super::control::{Control, Plan, UNREAD_TRIG, answer_lanes};
+use super::control::{Control, PassPlans, Plan, UNREAD_TRIG, answer_lanes};
 use super::history::History;
 use super::link::{LinkState, LostLinkHold};
 use super::plant::Plant;
@@ -161,7 +161,9 @@ impl<G: Guidance> Rhs<'_, G> {
 /// ([`f16_dynamics::F16::derivatives_lanes`]), and the guidance law's
 /// references too ([`Guidance::references_lanes`], at the current and at
 /// the station's delayed states); the rest of the control side
-/// ([`Rhs::plan`], [`Rhs::control_from`]) run by run.
+/// ([`Rhs::plan`], [`Rhs::control_from`]) run by run. The plans and the
+/// answers at the delayed states are `pass`'s, made anew unless the stage
+/// is at the time of the one before ([`PassPlans`]).
 /// Each lane has the bits of [`Rhs::eval`] of its run alone. An empty lane
 /// (`None`) computes the aircraft at its `y` under the first run's command;
 /// its `dy` is scratch (the aircraft part written, the rest left) and its
@@ -181,23 +183,32 @@ pub(crate) fn eval_lanes<G: Guidance, T: Real, const W: usize>(
     y: &[SimState; W],
     dy: &mut [SimState; W],
     v: &mut [ControlVector; W],
+    pass: &mut PassPlans<W>,
 ) {
     let rows: [&[f64]; W] = std::array::from_fn(|i| &y[i][..]);
     let xl: [T; NUM_STATES] = T::columns(&rows);
     let trig = StateTrig::new(&xl);
-    let mut plans: [Option<Plan>; W] = [None; W];
     let mut plant: Option<&Plant<G>> = None;
-    for (i, r) in rhs.iter().enumerate() {
-        if let Some(r) = r {
-            debug_assert!(plant.is_none_or(|p| std::ptr::eq(p, r.plant)), "one plant");
-            plant = Some(r.plant);
-            plans[i] = Some(r.plan(t[i], true));
-        }
+    for r in rhs.iter().flatten() {
+        debug_assert!(plant.is_none_or(|p| std::ptr::eq(p, r.plant)), "one plant");
+        plant = Some(r.plant);
     }
     let Some(plant) = plant else {
         panic!("a batch's evaluation with no run");
     };
-    let answers = answer_lanes(&plant.guidance, &plans, (&xl, &rows), &trig);
+    let kept = pass.make(rhs, t);
+    let kept_delayed = kept.then(|| pass.kept_delayed());
+    let answers = answer_lanes(
+        &plant.guidance,
+        &pass.plans,
+        (&xl, &rows),
+        &trig,
+        kept_delayed,
+    );
+    if !kept {
+        pass.keep_delayed(&answers);
+    }
+    let plans = &pass.plans;
     // Each run's own sines and cosines, only where a hold reads them (the
     // other plans take the guidance law's answers).
     let trigs: [StateTrig; W] = if plans.iter().flatten().any(Plan::holds_read_trig) {
@@ -208,7 +219,7 @@ pub(crate) fn eval_lanes<G: Guidance, T: Real, const W: usize>(
     // Every lane's control side, stored in place (`Rhs::control_into`; an
     // empty lane's is all zeros, its derivative scratch).
     let mut controls: [Control; W] = [Control::default(); W];
-    for (i, (r, plan)) in rhs.iter().zip(&plans).enumerate() {
+    for (i, (r, plan)) in rhs.iter().zip(plans).enumerate() {
         if let (Some(r), Some(plan)) = (r, plan) {
             let x = aircraft(&y[i]);
             r.control_into(plan, (&y[i], &x, &trigs[i]), &answers[i], &mut controls[i]);

@@ -438,17 +438,88 @@ impl<G: Guidance> Rhs<'_, G> {
     }
 }
 
+/// A batch's plans and the guidance law's answers at the station's delayed
+/// states, kept from one evaluation to the next within one pass of stages
+/// ([`super::closed_loop::eval_lanes`]).
+///
+/// A plan ([`Rhs::plan`]) is a function of `t` and of what stays fixed
+/// within a pass (the run's discrete state, its history and the pass's
+/// tentative step), and so are its answers at the delayed state. A stage at
+/// the time of the one before it (Dormand-Prince's last two, both at
+/// `t + h`; RK4's pairs) takes them again instead of reading the history
+/// and computing the law at the delayed state a second time. Made anew for
+/// every pass: the corrector pass reads another tentative step.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PassPlans<const W: usize> {
+    /// The times the plans are of (meaningless before the first).
+    t: [f64; W],
+    /// The plans, lane by lane (`None`: an empty lane).
+    pub(crate) plans: [Option<Plan>; W],
+    /// The answers at the delayed states.
+    delayed: [References; W],
+    /// Whether the plans are of the times `t`.
+    made: bool,
+}
+
+impl<const W: usize> PassPlans<W> {
+    /// None made yet.
+    pub(crate) fn new() -> Self {
+        Self {
+            t: [f64::NAN; W],
+            plans: [None; W],
+            delayed: [References::default(); W],
+            made: false,
+        }
+    }
+
+    /// The plans of the batch `rhs` at the times `t`: those kept where
+    /// every run's time is the time (to the bit) they were made for, else
+    /// made now. `true` when they are the kept ones, whose answers at the
+    /// delayed states are kept too ([`Self::kept_delayed`]).
+    #[inline(always)]
+    pub(crate) fn make<G: Guidance>(
+        &mut self,
+        rhs: &[Option<Rhs<'_, G>>; W],
+        t: &[f64; W],
+    ) -> bool {
+        let same_t = |i: usize| rhs[i].is_none() || t[i].to_bits() == self.t[i].to_bits();
+        if self.made && (0..W).all(same_t) {
+            return true;
+        }
+        for ((plan, r), &ti) in self.plans.iter_mut().zip(rhs).zip(t) {
+            *plan = r.as_ref().map(|r| r.plan(ti, true));
+        }
+        self.t = *t;
+        self.made = true;
+        false
+    }
+
+    /// The answers at the delayed states kept with the plans.
+    pub(crate) const fn kept_delayed(&self) -> &[References; W] {
+        &self.delayed
+    }
+
+    /// Keeps the answers at the delayed states of the plans.
+    pub(crate) fn keep_delayed(&mut self, answers: &[Answers; W]) {
+        for (d, a) in self.delayed.iter_mut().zip(answers) {
+            *d = a.delayed;
+        }
+    }
+}
+
 /// The guidance law's answers to a batch's plans, over the lanes: at the
 /// current states `x` (the lanes of the rows `own`; sines and cosines
 /// `trig`) and at the station's delayed states, lane `i` being run
 /// `plans[i]`'s (the bits of [`Rhs::control`]'s answers for that run
-/// alone).
+/// alone). The answers at the delayed states are `kept_delayed` where given
+/// (the plans' own, kept: [`PassPlans`]).
 #[inline(always)]
 pub(crate) fn answer_lanes<G: Guidance, T: Real, const W: usize>(
     guidance: &G,
     plans: &[Option<Plan>; W],
     (x, own): (&[T; NUM_STATES], &[&[f64]; W]),
     trig: &StateTrig<T>,
+    kept_delayed: Option<&[References; W]>,
 ) -> [Answers; W] {
     let mut now = [None; W];
     let mut delayed = [None; W];
@@ -469,7 +540,11 @@ pub(crate) fn answer_lanes<G: Guidance, T: Real, const W: usize>(
             a.now = r.lane(i);
         }
     }
-    if delayed.iter().any(Option::is_some) {
+    if let Some(kept) = kept_delayed {
+        for (a, d) in answers.iter_mut().zip(kept) {
+            a.delayed = *d;
+        }
+    } else if delayed.iter().any(Option::is_some) {
         // A lane with no delayed state computes the references at its own.
         let rows: [&[f64]; W] = std::array::from_fn(|i| states[i].map_or(own[i], |s| &s[..]));
         let xs: [T; NUM_STATES] = T::columns(&rows);
