@@ -473,8 +473,8 @@ impl<const W: usize> PassPlans<W> {
     }
 
     /// The plans of the batch `rhs` at the times `t`: those kept where
-    /// every run's time is the time (to the bit) they were made for, else
-    /// made now. `true` when they are the kept ones, whose answers at the
+    /// every lane holds a run as it did and at the time (to the bit) they
+    /// were made for, else made now. `true` when they are the kept ones, whose answers at the
     /// delayed states are kept too ([`Self::kept_delayed`]).
     #[inline(always)]
     pub(crate) fn make<G: Guidance>(
@@ -482,7 +482,13 @@ impl<const W: usize> PassPlans<W> {
         rhs: &[Option<Rhs<'_, G>>; W],
         t: &[f64; W],
     ) -> bool {
-        let same_t = |i: usize| rhs[i].is_none() || t[i].to_bits() == self.t[i].to_bits();
+        // A lane kept only if it holds a run now and then, at the same time
+        // to the bit, or is empty both times.
+        let same_t = |i: usize| match (&rhs[i], &self.plans[i]) {
+            (Some(_), Some(_)) => t[i].to_bits() == self.t[i].to_bits(),
+            (None, None) => true,
+            _ => false,
+        };
         if self.made && (0..W).all(same_t) {
             return true;
         }
