@@ -278,9 +278,11 @@ impl<G: Guidance> Simulator<G> {
     /// everything else run by run. Each run's summary and record are bit
     /// for bit those of flying it alone ([`Simulator::fly_trace`] with its
     /// trace and latencies, or [`Simulator::fly_link`] of its sample),
-    /// whatever runs share its batch. A lane whose run ends takes the next,
-    /// so a long run holds no other back. With a sampled station the runs
-    /// are flown one at a time.
+    /// whatever runs share its batch. The runs start longest control delay
+    /// (`eps_up_s + eps_down_s`) first, ties in the order given, so that
+    /// the long runs are not the last to start; a lane whose run ends
+    /// takes the next, so a long run holds no other back. With a sampled
+    /// station the runs are flown one at a time, in the order given.
     ///
     /// `done(i, summary, record)` is called as run `runs[i]` ends (not in
     /// order); when it breaks, no further run starts (those flying finish
@@ -319,6 +321,7 @@ impl<G: Guidance> Simulator<G> {
         let mut feed = RunsFeed {
             plant: &self.plant,
             runs,
+            order: longest_delay_first(runs),
             next: 0,
             stopped: false,
             trajectory,
@@ -427,10 +430,32 @@ impl<G: Guidance> Simulator<G> {
     }
 }
 
+/// The order in which a batch starts `runs`: the longest control delay
+/// `D = eps_up_s + eps_down_s` first (ties in the order given). The long
+/// runs are mostly the high-latency ones (the aircraft orbits a waypoint
+/// until the time limit), and a long run started last keeps the batch
+/// going with its lanes emptying. At the batch's end lanes are idle; started
+/// longest first, the runs still flying there are short ones. It moves no
+/// bit: nothing of a run depends on its mates. `sweep-audit throughput
+/// --samples 4096 --threads 2 --chunk-size 512` (eight lanes; a pass counter
+/// patched in for the measurement): 1,180,100 passes of stages in the given
+/// order, 1,151,027 in this one (-2.5%) for the same 9,117,041 run-passes;
+/// lanes in use 96.6% and 99.0% (issue 25, step 10b).
+fn longest_delay_first(runs: &[BatchRun<'_>]) -> Vec<usize> {
+    let delay_s = |i: usize| runs[i].eps_up_s + runs[i].eps_down_s;
+    let mut order: Vec<usize> = (0..runs.len()).collect();
+    // Stable: equal delays keep the order given.
+    order.sort_by(|&a, &b| delay_s(b).total_cmp(&delay_s(a)));
+    order
+}
+
 /// The runs of a [`Simulator::fly_batch`] as a batch's feed.
 struct RunsFeed<'a, 'd, G, D> {
     plant: &'a Plant<G>,
     runs: &'a [BatchRun<'a>],
+    /// The order the runs start in ([`longest_delay_first`]): the batch's
+    /// job `k` is run `order[k]`.
+    order: Vec<usize>,
     next: usize,
     /// `done` broke: no further run starts.
     stopped: bool,
@@ -446,7 +471,7 @@ where
         if self.stopped {
             return None;
         }
-        let run = self.runs.get(self.next)?;
+        let run = &self.runs[*self.order.get(self.next)?];
         self.next += 1;
         buffers.trajectory = self.trajectory.map(|how| {
             let mut tr = buffers
@@ -471,7 +496,7 @@ where
             waypoint_times_s: &finished.buffers.captures_s,
             trajectory: finished.buffers.trajectory.as_ref(),
         };
-        if (self.done)(job, finished.summary, record).is_break() {
+        if (self.done)(self.order[job], finished.summary, record).is_break() {
             self.stopped = true;
         }
     }

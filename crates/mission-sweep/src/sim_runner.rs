@@ -545,7 +545,8 @@ impl SampleRunner for SimRunner {
         if flown.is_err() {
             return run_each(self, samples, out, ended);
         }
-        // All of them, or (stopped early) the first ones flown.
+        // All of them, or (stopped early) those before the first not flown
+        // (the batch starts them longest delay first, not in index order).
         out.extend(results.into_iter().map_while(|r| r));
         Ok(())
     }

@@ -239,15 +239,16 @@ fn a_bad_latency_is_refused_before_any_run() {
     assert_eq!(flown, 0);
 }
 
-#[test]
-fn a_batch_told_to_stop_starts_no_further_run() {
+/// The runs that end when a batch of `3 * batch_lanes()` runs (uplink
+/// latency `eps_up_s(i)` for run `i`) is told to stop as the first ends.
+fn ended_after_a_stop(eps_up_s: impl Fn(u64) -> f64) -> Vec<usize> {
     let mission = Mission::paper_s1();
     let mut sim = Simulator::new(&mission, mission.default_settings()).unwrap();
     let trace = LinkTrace::from_switches(true, vec![], 200.0).unwrap();
     let runs: Vec<BatchRun<'_>> = (0..3 * batch_lanes() as u64)
         .map(|i| BatchRun {
             trace: &trace,
-            eps_up_s: 0.01 * f64::from(u32::try_from(i).unwrap()),
+            eps_up_s: eps_up_s(i),
             eps_down_s: 0.0,
             master_seed: 0,
             sample_index: i,
@@ -264,6 +265,20 @@ fn a_batch_told_to_stop_starts_no_further_run() {
         !ended.is_empty() && ended.len() <= batch_lanes(),
         "{ended:?}"
     );
+    ended
+}
+
+#[test]
+fn a_batch_told_to_stop_starts_no_further_run() {
+    // The first to start are the longest control delays: the last given.
+    let ended = ended_after_a_stop(|i| 0.01 * f64::from(u32::try_from(i).unwrap()));
+    let n = 3 * batch_lanes();
+    assert!(ended.iter().all(|&i| i >= n - batch_lanes()), "{ended:?}");
+}
+
+#[test]
+fn a_batch_starts_runs_of_equal_delays_in_the_order_given() {
+    let ended = ended_after_a_stop(|_| 0.05);
     assert!(ended.iter().all(|&i| i < batch_lanes()), "{ended:?}");
 }
 
