@@ -2,7 +2,8 @@
 //! below the capture range, located exactly on a step's dense output (or
 //! checked on a grid, as the benchmark does), and what a run keeps of them.
 
-use f16_dynamics::{NUM_STATES, idx};
+use f16_control::Waypoint;
+use f16_dynamics::idx;
 
 use crate::integrate::Segment;
 use crate::{CaptureCheck, SIM_STATES};
@@ -19,24 +20,34 @@ impl<G> Plant<G> {
     /// to waypoint `target` (`inf` past the last).
     pub(crate) fn slant_ft(&self, target: usize, y: &[f64]) -> f64 {
         self.waypoints.get(target).map_or(f64::INFINITY, |w| {
-            let de = w.east_ft - y[idx::EAST];
-            let dn = w.north_ft - y[idx::NORTH];
-            let dh = w.alt_ft - y[idx::ALT];
-            let hr = (de * de + dn * dn).sqrt();
-            (hr * hr + dh * dh).sqrt()
+            slant_to(w, [y[idx::NORTH], y[idx::EAST], y[idx::ALT]])
         })
     }
 
     /// The slant range to `target` at `t` on the segment.
     pub(crate) fn slant_at(&self, seg: &Segment<SIM_STATES>, target: usize, t: f64) -> f64 {
-        let mut p = [0.0; 3];
-        seg.eval_into(t, &mut p, idx::NORTH);
-        // p = [north, east, alt]
-        let mut y = [0.0; NUM_STATES];
-        y[idx::NORTH] = p[0];
-        y[idx::EAST] = p[1];
-        y[idx::ALT] = p[2];
-        self.slant_ft(target, &y)
+        let [g] = self.slant_at_each(seg, target, &[t]);
+        g
+    }
+
+    /// [`Self::slant_at`] at each of the times `ts`, side by side: the
+    /// same bits, the square roots of the times in vector instructions
+    /// rather than one after another.
+    fn slant_at_each<const M: usize>(
+        &self,
+        seg: &Segment<SIM_STATES>,
+        target: usize,
+        ts: &[f64; M],
+    ) -> [f64; M] {
+        let Some(w) = self.waypoints.get(target) else {
+            return [f64::INFINITY; M];
+        };
+        let mut g = [0.0; M];
+        for (g, &t) in g.iter_mut().zip(ts) {
+            let p = |i: usize| seg.component(i, t);
+            *g = slant_to(w, [p(idx::NORTH), p(idx::EAST), p(idx::ALT)]);
+        }
+        g
     }
 
     /// The first capture of `target` in `(t0, t1]` on the segment, and the
@@ -93,13 +104,14 @@ impl<G> Plant<G> {
         let r = self.capture_range_ft;
         let mut closest = f64::INFINITY;
         let mut prev = t0;
-        for q in 1..=SCAN_PIECES {
-            let tq = if q == SCAN_PIECES {
-                t1
-            } else {
-                t0 + (t1 - t0) * f64::from(q) / f64::from(SCAN_PIECES)
-            };
-            let g = self.slant_at(seg, target, tq);
+        // The pieces' ends, the last `t1` itself; their ranges all at once
+        // (those past a capture unused).
+        let mut ts = [t1; SCAN_PIECES as usize];
+        for (q, t) in (1..SCAN_PIECES).zip(&mut ts) {
+            *t = t0 + (t1 - t0) * f64::from(q) / f64::from(SCAN_PIECES);
+        }
+        let gs = self.slant_at_each(seg, target, &ts);
+        for (&tq, &g) in ts.iter().zip(&gs) {
             closest = closest.min(g);
             if g < r {
                 // Bisection for the first instant below the range.
@@ -121,6 +133,16 @@ impl<G> Plant<G> {
         }
         (None, closest)
     }
+}
+
+/// The slant range (ft) from `[north, east, alt]` (ft) to waypoint `w`.
+#[inline(always)]
+fn slant_to(w: &Waypoint, [north_ft, east_ft, alt_ft]: [f64; 3]) -> f64 {
+    let de = w.east_ft - east_ft;
+    let dn = w.north_ft - north_ft;
+    let dh = w.alt_ft - alt_ft;
+    let hr = (de * de + dn * dn).sqrt();
+    (hr * hr + dh * dh).sqrt()
 }
 
 /// What a run keeps of its captures (the capture times themselves are the
@@ -208,5 +230,49 @@ impl CaptureTracker {
         let rate_ftps = (plant.slant_at(seg, target, t - dt) - plant.slant_at(seg, target, t)) / dt;
         self.min_closing_ftps = self.min_closing_ftps.min(rate_ftps);
         self.closest_miss_ft = f64::INFINITY;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use f16_dynamics::{NUM_STATES, StateVector};
+    use rand::RngExt;
+
+    use super::*;
+    use crate::{Mission, ModalAutopilot, SimSettings};
+
+    /// The four ranges side by side have the bits of the waypoint's own
+    /// `slant_range_ft` at the dense output's state, one at a time, over
+    /// random segments, times and targets (the last past the waypoints).
+    #[test]
+    fn slant_ranges_side_by_side_have_the_bits_of_one_at_a_time() {
+        let mission = Mission::paper_s1();
+        let mut ap = mission.autopilot;
+        ap.capture_range_ft = mission.capture_range_ft;
+        let g = ModalAutopilot::waypoint(&mission.waypoints, ap).unwrap();
+        let plant = Plant::new(&mission, SimSettings::default(), g);
+        let mut rng = commlink::substream_rng(25, 0, commlink::Substream::custom(10).unwrap());
+        for case in 0..2000 {
+            let (t0_s, h_s) = (rng.random_range(0.0..100.0), rng.random_range(0.0..0.5));
+            let mut seg = Segment::constant(t0_s, h_s, &[0.0; SIM_STATES]);
+            for row in &mut seg.r {
+                for v in &mut row[idx::NORTH..=idx::ALT] {
+                    *v = rng.random_range(-3.0e4..3.0e4);
+                }
+            }
+            let ts: [f64; 4] = std::array::from_fn(|_| t0_s + rng.random_range(0.0..=1.0) * h_s);
+            let target = case % (plant.waypoints.len() + 1);
+            let side_by_side = plant.slant_at_each(&seg, target, &ts);
+            for (&t, g) in ts.iter().zip(side_by_side) {
+                let one = plant.waypoints.get(target).map_or(f64::INFINITY, |w| {
+                    let mut y = [0.0; SIM_STATES];
+                    seg.eval_into(t, &mut y, 0);
+                    let x: StateVector = y[..NUM_STATES].try_into().unwrap();
+                    w.slant_range_ft(&x)
+                });
+                assert_eq!(g.to_bits(), one.to_bits(), "case {case}, t = {t}");
+                assert_eq!(plant.slant_at(&seg, target, t).to_bits(), one.to_bits());
+            }
+        }
     }
 }
