@@ -203,8 +203,8 @@ impl<G: Guidance> Run<'_, G> {
             f0: attempt.step.f1,
         };
         self.switches.at_instant = 0;
-        // The step's own end state (the bits of `now.y`): read right after
-        // the copy into `now`, `now.y` waited on the copy's stores (a
+        // The step's own end state, the bits of `now.y`: a read of `now.y`
+        // right after the copy into it waited on the copy's stores (a
         // sampling profile on AVX-512 put 1.7% of the time on that load).
         if let Some(reason) = self.lp.plant.check_state(&attempt.step.y1) {
             let (tf, why) = self.lp.plant.locate_failure(seg, (t0, t1), reason);
