@@ -474,8 +474,9 @@ impl<const W: usize> PassPlans<W> {
 
     /// The plans of the batch `rhs` at the times `t`: those kept where
     /// every lane holds a run as it did and at the time (to the bit) they
-    /// were made for, else made now. `true` when they are the kept ones, whose answers at the
-    /// delayed states are kept too ([`Self::kept_delayed`]).
+    /// were made for, else made now. `true` when they are the kept ones,
+    /// whose answers at the delayed states are kept too
+    /// ([`Self::kept_delayed`]).
     #[inline(always)]
     pub(crate) fn make<G: Guidance>(
         &mut self,
